@@ -32,10 +32,10 @@ from eosma.optim.indicators import hypervolume
 from eosma.optim.pareto import nondominated_mask
 
 AVAILABLE, SKIPPED = importable_algorithms(multiobjective=True)
-# MOEOSMA, a label variant of it, and NSGA-II when its module imports (others are being written)
+# MOEOSMA, a label variant of it, eosma's hybrid, and NSGA-II when its module imports
 ALGORITHMS = ["MOEOSMA", {"name": "MOEOSMA", "label": "MOEOSMA-q0", "params": {"q": 0.0}},
-              *(["NSGA-II"] if "NSGA-II" in AVAILABLE else [])]
-LABELS = ["MOEOSMA", "MOEOSMA-q0", *(["NSGA-II"] if "NSGA-II" in AVAILABLE else [])]
+              "MOEOSMA-LM", *(["NSGA-II"] if "NSGA-II" in AVAILABLE else [])]
+LABELS = ["MOEOSMA", "MOEOSMA-q0", "MOEOSMA-LM", *(["NSGA-II"] if "NSGA-II" in AVAILABLE else [])]
 SMALL = {"name": "mosmall", "mode": "biobjective", "seed": 5, "runs": 3, "pop_size": 20,
          "max_iter": 30, "archive_size": 20, "targets": {"pose": "P2"},
          "algorithms": ALGORITHMS}
@@ -98,7 +98,8 @@ def test_builtin_specs_follow_the_paper():
         assert (s.mode, s.runs, s.pop_size, s.max_iter, s.archive_size, s.metric) == (
             "biobjective", 20, 100, 1000, 100, "euler")
         assert s.ref == PAPER_POSES[pose][1] and s.targets.pose == pose
-        assert [a.method for a in s.algorithms] == AVAILABLE and "MOEOSMA" in AVAILABLE
+        assert [a.method for a in s.algorithms] == [*AVAILABLE, "MOEOSMA-LM"]  # eosma's hybrid
+        assert "MOEOSMA" in AVAILABLE
         assert len(s.notes) == len(SKIPPED)
         np.testing.assert_array_equal(make_targets(s), [PAPER_POSES[pose][0]])
     assert builtin_spec("mo-p1").ref == (2.088567, 2.466816)

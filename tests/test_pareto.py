@@ -5,6 +5,8 @@ import pytest
 
 from eosma.cli import main
 from eosma.ik.pareto import PAPER_POSES, pareto_ik
+from eosma.ik.problems import ik_problem
+from eosma.kinematics import get_robot
 from eosma.optim._random import stream_state
 from eosma.optim.base import minimize_multi
 from eosma.optim.indicators import hypervolume, igd, knee_point
@@ -102,12 +104,35 @@ def test_moeosma_approaches_the_zdt1_front():
 
 def test_pareto_ik_at_p2_and_p1():
     pose, ref = PAPER_POSES["P2"]
-    hv = [pareto_ik("paper7dof", pose, seed=s).hypervolume for s in range(4)]
+    hv = [pareto_ik("paper7dof", pose, method="MOEOSMA", seed=s).hypervolume for s in range(4)]
     assert max(hv) == pytest.approx(ref[0] * ref[1], abs=1e-6)  # an exact solution exists
-    res = pareto_ik("paper7dof", PAPER_POSES["P1"][0], seed=0)
+    res = pareto_ik("paper7dof", PAPER_POSES["P1"][0], method="MOEOSMA", seed=0)
     assert res.ref == PAPER_POSES["P1"][1] and 4.8 < res.hypervolume < ref[0] * ref[1] * 2
     assert nondominated_mask(res.F).all() and np.all(np.diff(res.F[:, 0]) >= 0)
-    assert res.F[:, 0].min() > 1e-3  # P1 is out of reach with its posture: no exact solution
+    assert res.F.sum(axis=1).min() > 1e-3  # P1 is out of reach with its posture
+
+
+def test_moeosma_lm_polishes_the_front():
+    """The hybrid (the default) keeps MOEOSMA's archive rules and pushes the front outwards:
+    at P2 the exact solution (HV = the reference box), at P1 a larger HV than MOEOSMA's with
+    the same seed stream for the global phase, and both extremes."""
+    pose, ref = PAPER_POSES["P2"]
+    res = pareto_ik("paper7dof", pose, seed=3)
+    assert res.method == "MOEOSMA-LM" and res.hypervolume == pytest.approx(ref[0] * ref[1],
+                                                                            abs=1e-9)
+    assert res.F.max() < 1e-9  # every member an exact solution, to round-off
+    pose, ref = PAPER_POSES["P1"]
+    hybrid = pareto_ik("paper7dof", pose, seed=0)
+    glob_seed = np.random.SeedSequence(0).spawn(2)[0]
+    plain = minimize_multi(ik_problem(get_robot("paper7dof"), pose, mode="biobjective"),
+                           "MOEOSMA", seed=glob_seed)
+    assert hybrid.hypervolume > hypervolume(plain.F, ref) + 0.01
+    assert len(hybrid.F) <= 100 and nondominated_mask(hybrid.F).all()
+    assert hybrid.F[:, 0].min() < 1e-6  # the position-only extreme, posture error traded
+    np.testing.assert_allclose(ik_problem(get_robot("paper7dof"), pose, mode="biobjective")(
+        hybrid.q), hybrid.F)  # every member's errors are its own
+    again = pareto_ik("paper7dof", pose, seed=0)
+    np.testing.assert_array_equal(again.F, hybrid.F)
 
 
 def test_pareto_cli_json(capsys, tmp_path):

@@ -302,7 +302,7 @@ def _plot_front(res, path: str) -> None:
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
-    from eosma.ik.pareto import pareto_ik
+    from eosma.ik.pareto import HYBRID, pareto_ik
     from eosma.optim import get_algorithm
 
     chain = _robot(args)
@@ -313,7 +313,8 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     if args.ref is not None and not (np.all(np.isfinite(args.ref)) and min(args.ref) > 0):
         raise InputError("--ref needs two positive finite numbers")
     try:
-        if not get_algorithm(args.algorithm).multiobjective:
+        if (args.algorithm.upper() != HYBRID
+                and not get_algorithm(args.algorithm).multiobjective):
             raise InputError(f"{args.algorithm} is single-objective; pick a multi-objective "
                              "algorithm such as MOEOSMA")
         res = pareto_ik(chain, target, method=args.algorithm, seed=args.seed,
@@ -429,7 +430,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("pareto", help="Pareto front of position vs orientation error")
     _add_robot_args(p)
     _add_pose_args(p, required_orientation=True)
-    p.add_argument("--algorithm", default="MOEOSMA", help="multi-objective algorithm")
+    p.add_argument("--algorithm", default="MOEOSMA-LM",
+                   help="MOEOSMA-LM (default: MOEOSMA, then a least-squares polish of the "
+                        "front), MOEOSMA (the paper's) or any multi-objective algorithm")
     p.add_argument("--metric", choices=("euler", "geodesic"), default="euler",
                    help="orientation error: Eq. 30 (paper) or the geodesic angle")
     p.add_argument("--seed", type=int, help="random seed")

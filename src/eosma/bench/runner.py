@@ -158,7 +158,7 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, *, workers: int | None
     call has stored (a test hook; an exception it raises stops the run like Ctrl-C).
     """
     t_start = time.perf_counter()
-    algorithms = resolve_algorithms(spec)
+    resolve_algorithms(spec)  # every algorithm loads and takes its parameters
     params = resolved_params(spec)
     targets = make_targets(spec)
     tasks = all_tasks(spec, targets)
@@ -168,7 +168,7 @@ def run_experiment(spec: ExperimentSpec, out: str | Path, *, workers: int | None
         summary = RunSummary(out=Path(out), total=len(tasks), done_before=len(tasks) - len(todo))
         if not todo:
             return summary
-        methods = tuple(dict.fromkeys(a.name for a in algorithms.values()))
+        methods = tuple(dict.fromkeys(e.method for e in spec.algorithms))
         pool = make_pool(settings_of(spec), methods, workers=workers, scheduler=scheduler)
         status, session, bar = "failed", None, None
         t_loop = time.perf_counter()

@@ -95,10 +95,14 @@ def _check_keys(data: Mapping[str, Any], allowed: Sequence[str], where: str) -> 
 
 def canonical_algorithm(name: Any, multiobjective: bool = False) -> str:
     """The registry's spelling of a single-objective (or, with ``multiobjective``, a
-    multi-objective) algorithm name, or a :class:`SpecError`."""
+    multi-objective one, eosma's MOEOSMA-LM included) algorithm name, or a
+    :class:`SpecError`."""
+    from eosma.ik.pareto import HYBRID
     from eosma.optim import algorithm_names
 
     names = algorithm_names(multiobjective=multiobjective)
+    if multiobjective:
+        names = [*names, HYBRID]
     if not isinstance(name, str):
         raise SpecError(f"algorithm name must be a string, got {name!r}")
     found = {n.upper(): n for n in names}.get(name.upper())
@@ -430,7 +434,8 @@ def builtin_spec(name: str) -> ExperimentSpec:
     """``scenario1`` (position) or ``scenario2`` (pose): every single-objective algorithm of
     the registry, 100 random targets, one run each, Table 3's budget, the paper's rule.
     ``mo-p1`` / ``mo-p2``: every multi-objective algorithm of the registry whose module
-    imports (the others are skipped, with a note in ``notes``) on the paper's pose P1 / P2,
+    imports (the others are skipped, with a note in ``notes``) and eosma's MOEOSMA-LM, on
+    the paper's pose P1 / P2,
     20 runs, N = 100, 1000 iterations, archive 100, metric euler (Eq. 30), the paper's HV
     reference point."""
     modes = {"scenario1": "position", "scenario2": "pose"}
@@ -440,6 +445,10 @@ def builtin_spec(name: str) -> ExperimentSpec:
         if not names:
             raise SpecError(f"{name}: no multi-objective algorithm can be imported; "
                             + "; ".join(notes))
+        from eosma.ik.pareto import HYBRID, HYBRID_BASE
+
+        if HYBRID_BASE in names:  # eosma's hybrid, beside the paper's algorithms
+            names = [*names, HYBRID]
         return ExperimentSpec(name=name, mode=MULTIOBJECTIVE,
                               algorithms=tuple(AlgorithmEntry(n, n) for n in names),
                               targets=TargetSpec(count=None, pose=poses[name]),
@@ -496,12 +505,14 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
     """Label → loaded :class:`~eosma.optim.base.AlgorithmSpec`, after checking that each
     module loads, each parameter override names a parameter of its algorithm and the
     population is large enough for it."""
+    from eosma.ik.pareto import HYBRID, HYBRID_BASE
     from eosma.optim import get_algorithm
 
     loaded = {}
     for entry in spec.algorithms:
+        hybrid = spec.multiobjective and entry.method.upper() == HYBRID
         try:
-            algo = get_algorithm(entry.method)
+            algo = get_algorithm(HYBRID_BASE if hybrid else entry.method)
         except ImportError as exc:
             raise SpecError(f"algorithm {entry.method} is registered but cannot be loaded "
                             f"({exc}); leave it out with --algorithms") from None

@@ -2,15 +2,23 @@
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from eosma.ik.front_polish import front_weights, polish_front
 from eosma.ik.problems import as_target, ik_problem
 from eosma.kinematics import Chain, get_robot
+from eosma.optim._random import stream_state
 from eosma.optim.base import minimize_multi
 from eosma.optim.indicators import hypervolume, knee_point
+from eosma.optim.pareto import archive_update
+
+HYBRID = "MOEOSMA-LM"  # eosma's hybrid: MOEOSMA, then the front polish
+HYBRID_BASE = "MOEOSMA"
+POLISH_ITERATIONS = 100  # trial steps per archive member
 
 # The paper's desired poses (m, rad) and their HV reference points ("Multi objective
 # optimization"); P1 is printed with five numbers and read as (−25, 100, 50, 0, 0, 0) cm/deg.
@@ -63,7 +71,7 @@ def pareto_ik(
     robot: str | Chain,
     target,
     *,
-    method: str = "MOEOSMA",
+    method: str = HYBRID,
     metric: str = "euler",
     seed: int | None = None,
     ref: tuple[float, float] | None = None,
@@ -76,19 +84,67 @@ def pareto_ik(
 
     ``metric="euler"`` is the paper's Eq. 30 posture error, ``"geodesic"`` the rotation angle.
     The hypervolume uses ``ref``, or the paper's reference point for its poses P1 and P2.
+
+    ``method="MOEOSMA-LM"`` (the default) is eosma's hybrid, not the paper's (that is
+    ``method="MOEOSMA"``): the MOEOSMA run (same settings)
+    is followed by a weighted least-squares polish of every archive member
+    (:mod:`eosma.ik.front_polish`), and the polished points are merged into the archive by the
+    same update rules. Its ``nfev`` adds the polish's trial points; its ``time_s`` the polish.
     """
     chain = get_robot(robot)
-    problem = ik_problem(chain, target, mode="biobjective", metric=metric)
+    tgt = as_target(target)
+    problem = ik_problem(chain, tgt, mode="biobjective", metric=metric)
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-    res = minimize_multi(problem, method, seed=seed, pop_size=pop_size, max_iter=max_iter,
-                         archive_size=archive_size, **params)
-    order = np.argsort(res.F[:, 0], kind="stable")
-    q, F = res.X[order], res.F[order]
+    hybrid = isinstance(method, str) and method.upper() == HYBRID
+    if hybrid:
+        global_seed, merge_seed = np.random.SeedSequence(seed).spawn(2)
+        res = minimize_multi(problem, HYBRID_BASE, seed=global_seed, pop_size=pop_size,
+                             max_iter=max_iter, archive_size=archive_size, **params)
+        X, F, nfev, elapsed = _polish_archive(chain, tgt, metric, res.X, res.F,
+                                              res.settings["archive_size"], merge_seed)
+        name, nfev, time_s = HYBRID, res.nfev + nfev, res.time_s + elapsed
+    else:
+        res = minimize_multi(problem, method, seed=seed, pop_size=pop_size,
+                             max_iter=max_iter, archive_size=archive_size, **params)
+        X, F, name, nfev, time_s = res.X, res.F, res.method, res.nfev, res.time_s
+    order = np.argsort(F[:, 0], kind="stable")
+    q, F = X[order], F[order]
     if ref is None and metric == "euler":
         ref = paper_reference_point(chain, target)
     if ref is not None:
         ref = (float(ref[0]), float(ref[1]))
     hv = None if ref is None else hypervolume(F, ref)
     return ParetoResult(q=q, F=F, knee=knee_point(F), hypervolume=hv, ref=ref, metric=metric,
-                        method=res.method, nfev=res.nfev, time_s=res.time_s, seed=seed)
+                        method=name, nfev=nfev, time_s=time_s, seed=seed)
+
+
+def _polish_archive(chain: Chain, tgt, metric: str, AX: np.ndarray, AF: np.ndarray,
+                    capacity: int, seed: np.random.SeedSequence):
+    """MOEOSMA-LM's second phase: polish each member, merge into the archive (steps 1–5)."""
+    problem = ik_problem(chain, tgt, mode="biobjective", metric=metric)
+    target34 = np.ascontiguousarray(tgt.matrix[:3, :])
+    euler0 = np.zeros(3) if tgt.euler is None else np.asarray(tgt.euler, dtype=float)
+    use_euler = metric == "euler"
+    if not polish_front.signatures:  # load (or compile) the kernel before the clock starts
+        polish_front(chain.frames, chain.joint_types, AX[:1].copy(), np.ones(1), chain.lower,
+                     chain.upper, target34, euler0, use_euler, 1)
+    gen = np.random.default_rng(seed)
+    rng = stream_state(gen)
+    t0 = time.perf_counter()
+    order = np.argsort(AF[:, 0], kind="stable")
+    starts = chain.random_q(gen, capacity)
+    Q = np.ascontiguousarray(np.vstack([AX[order], starts]))
+    mu = np.concatenate([front_weights(AF[order]), np.logspace(-3, 3, capacity)])
+    trials = polish_front(chain.frames, chain.joint_types, Q, mu,
+                          chain.lower, chain.upper, target34, euler0, use_euler,
+                          POLISH_ITERATIONS)
+    FQ = problem(Q)
+    n = AX.shape[0]
+    BX = np.empty((capacity + Q.shape[0], AX.shape[1]))
+    BF = np.empty((capacity + Q.shape[0], AF.shape[1]))
+    BX[:n], BF[:n] = AX, AF
+    ranks = np.zeros(capacity + Q.shape[0], dtype=np.int64)
+    count = archive_update(BX, BF, n, Q, FQ, capacity, rng, ranks)
+    elapsed = time.perf_counter() - t0
+    return BX[:count].copy(), BF[:count].copy(), int(trials) + Q.shape[0], elapsed

@@ -15,8 +15,14 @@ The EOSMA operators (Eq. 15–17) stay as in :mod:`eosma.optim.eosma`; around th
   selects a solution in the equilibrium pool as gBest" reads either as once per iteration or
   afresh for each agent; the authors' MOEOSMA code draws per agent, and so does this;
 * Eq. 4's weights sort the population on objective rem(t, M) + 1 (Eq. 21), t = 1 … max_t;
-* Eq. 18 for several objectives (the paper is silent): the new point replaces pBest_i unless
-  pBest_i is strictly better in every objective, as in the authors' MOEOSMA code;
+* Eq. 18 for several objectives (the paper states it for one fitness only): as in the
+  authors' MOEOSMA code, the new point replaces pBest_i unless pBest_i is strictly better in
+  every objective. ``pbest_dominance=1`` takes the other reading, replace only when the new
+  point dominates pBest_i (Eq. 11). Measured: at P2, 168 of 200 runs reach the largest HV
+  with the authors' rule, 177 of 200 with dominance (a difference within noise); at P1, mean
+  HV 5.0332 against 5.0366 (20 runs); on ZDT1 (5-D, N = 50, 300 iterations, 10 seeds) the
+  median IGD is 0.014 against 0.090: with dominance the personal bests stop moving along
+  the front;
 * the archive is updated after both evaluations of an iteration (Algorithm 2, lines 7 and 29).
 
 Other choices are those of :mod:`eosma.optim.eosma` (log10 weights, SF once per iteration …).
@@ -37,14 +43,21 @@ from eosma.optim.eosma import (
     slime_move,
     slime_weight_scale,
 )
-from eosma.optim.pareto import all_finite, archive_update
+from eosma.optim.pareto import all_finite, archive_update, dominates
 
 
 @njit(cache=True)
-def _update_pbest(pbest, pF, X, F):
+def _update_pbest(pbest, pF, X, F, dominance):
+    """Eq. 18: pBest_i ← X_i unless pBest_i is strictly better in every objective (the
+    authors' code); with ``dominance``, only when X_i dominates pBest_i (Eq. 11)."""
     N, M = F.shape
     for i in range(N):
         if not all_finite(F[i]):
+            continue
+        if dominance:
+            if not all_finite(pF[i]) or dominates(F[i], pF[i]):
+                pbest[i] = X[i]
+                pF[i] = F[i]
             continue
         old_better = True  # in every objective, strictly
         for k in range(M):
@@ -73,6 +86,7 @@ def _least_crowded(ranks, count):
 def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     z, q, a1, a2, V, GP, sf_lo, sf_hi = params[0], params[1], params[2], params[3], params[4], \
         params[5], params[6], params[7]
+    dominance = params[8] > 0.5
     N, D = X.shape
     M = problem[1]
     X = X.copy()
@@ -92,7 +106,7 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
         repair_midpoint(X, X_old, lb, ub)
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, X, F, capacity, rng, ranks)
-        _update_pbest(pbest, pF, X, F)
+        _update_pbest(pbest, pF, X, F, dominance)
         nit = t
         if nfev >= max_nfev or count == 0:
             break
@@ -114,7 +128,7 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
             repair_midpoint(X, X_old, lb, ub)
             nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
             count = archive_update(AX, AF, count, X, F, capacity, rng, ranks)
-            _update_pbest(pbest, pF, X, F)
+            _update_pbest(pbest, pF, X, F, dominance)
             if nfev >= max_nfev:
                 break
             X_old[:, :] = X
@@ -126,7 +140,7 @@ MOEOSMA = AlgorithmSpec(
     name="MOEOSMA",
     kernel=moeosma_kernel,
     params={"z": 0.5, "q": 1.0, "a1": 2.0, "a2": 2.0, "V": 1.0, "GP": 0.5,
-            "sf_min": 0.3, "sf_max": 0.6},
+            "sf_min": 0.3, "sf_max": 0.6, "pbest_dominance": 0.0},
     pop_size=100,
     max_iter=1000,
     citation="Yin, Luo, Zhou, Zhou, Zhu (2022), Sci. Rep. 12:9421, Eq. 15-21, Algorithm 2, "

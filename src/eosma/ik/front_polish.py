@@ -1,0 +1,139 @@
+"""Front polish of MOEOSMA-LM (eosma's hybrid, not the paper's): every member of a
+multi-objective archive is refined by weighted least squares, compiled.
+
+For a weight μ > 0, a minimizer of f1² + μ·f2² (f1 the Eq. 29 position error, f2 the Eq. 30
+Euler error or the geodesic angle) is Pareto optimal, so a weighted Levenberg–Marquardt run
+moves a point onto the front. Each member k gets the weight at which it would be optimal
+where it stands, from the slope of the front through its neighbours (sorted by f1):
+
+    μ_k = −(Δf1 / Δf2) · f1_k / f2_k,
+
+and the two end members get 1e-10 and 1e10, which drive them to the extremes (least position
+error, least posture error). Residual e = (p_target − p, √μ·δ) with δ = Eq. 26 angles of the
+target minus those of q (Jacobian of the angles by central differences, h = 1e-6) or the
+rotation vector of R_target·Rᵀ (geometric Jacobian); steps as in :mod:`eosma.ik.polish`
+(damped, projected onto the joint box, kept only when ‖e‖² falls).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from eosma.ik.polish import _residual
+from eosma.kinematics._kernels import euler_eq26, fk34, fk_jacobian
+
+MU_END = 1e10  # weight at the ends of the front: 1/MU_END for the least position error
+_H = 1e-6  # central-difference step for the Jacobian of Eq. 26's angles
+
+
+@njit(cache=True, error_model="numpy")
+def _weighted(frames, jtypes, q, target, euler0, use_euler, s, T, Jg, J, e, ang, Th, ang_h, qh):
+    """Fill J (6×n) and e (6) for weight s = √μ at q; return ‖e‖²."""
+    n = q.shape[0]
+    fk_jacobian(frames, jtypes, q, T, Jg)
+    if use_euler:
+        _residual(T, target, False, e)
+        euler_eq26(T, ang)
+        for k in range(3):
+            e[3 + k] = s * (euler0[k] - ang[k])
+        for j in range(n):
+            qh[:] = q
+            qh[j] = q[j] + _H
+            fk34(frames, jtypes, qh, Th)
+            euler_eq26(Th, ang_h)
+            for k in range(3):
+                J[3 + k, j] = ang_h[k]
+            qh[j] = q[j] - _H
+            fk34(frames, jtypes, qh, Th)
+            euler_eq26(Th, ang_h)
+            for k in range(3):
+                J[3 + k, j] = s * (J[3 + k, j] - ang_h[k]) / (2.0 * _H)
+    else:
+        _residual(T, target, True, e)
+        for k in range(3):
+            e[3 + k] *= s
+        for j in range(n):
+            for k in range(3):
+                J[3 + k, j] = s * Jg[3 + k, j]
+    for j in range(n):
+        for k in range(3):
+            J[k, j] = Jg[k, j]
+    cost = 0.0
+    for k in range(6):
+        cost += e[k] * e[k]
+    return cost
+
+
+@njit(cache=True, error_model="numpy")
+def weighted_lm(frames, jtypes, q, lb, ub, target, euler0, use_euler, mu, max_iter):
+    """Projected Levenberg–Marquardt on f1² + μ·f2² from q (changed in place); returns the
+    number of trial points evaluated."""
+    n = q.shape[0]
+    s = np.sqrt(mu)
+    T = np.empty((3, 4))
+    Th = np.empty((3, 4))
+    Jg = np.empty((6, n))
+    J = np.empty((6, n))
+    J_new = np.empty((6, n))
+    e = np.zeros(6)
+    e_new = np.zeros(6)
+    ang = np.empty(3)
+    ang_h = np.empty(3)
+    qh = np.empty(n)
+    q_new = np.empty(n)
+    cost = _weighted(frames, jtypes, q, target, euler0, use_euler, s, T, Jg, J, e, ang, Th,
+                     ang_h, qh)
+    lam = 1e-2 * max(1.0, s)
+    trials = 0
+    while trials < max_iter and cost > 1e-30:
+        A = J @ J.T
+        for k in range(6):
+            A[k, k] += lam * lam
+        dq = J.T @ np.linalg.solve(A, e)
+        for j in range(n):
+            q_new[j] = min(max(q[j] + dq[j], lb[j]), ub[j])
+        trials += 1
+        cost_new = _weighted(frames, jtypes, q_new, target, euler0, use_euler, s, T, Jg,
+                             J_new, e_new, ang, Th, ang_h, qh)
+        if cost_new < cost:
+            gain = cost - cost_new
+            q[:] = q_new
+            J[:, :] = J_new
+            e[:] = e_new
+            cost = cost_new
+            lam = max(lam / 3.0, 1e-12)
+            if gain <= 1e-15 * cost:
+                break
+        else:
+            lam *= 4.0
+            if lam > 1e8 * max(1.0, s):
+                break
+    return trials
+
+
+def front_weights(F: np.ndarray) -> np.ndarray:
+    """μ_k for each row of a front F (K, 2) sorted by f1 (module docstring)."""
+    K = F.shape[0]
+    mu = np.ones(K)
+    if K == 1:
+        return mu
+    for k in range(K):
+        lo, hi = max(k - 1, 0), min(k + 1, K - 1)
+        d1 = F[hi, 0] - F[lo, 0]
+        d2 = F[hi, 1] - F[lo, 1]
+        if d2 < 0 and d1 > 0 and F[k, 1] > 0:
+            mu[k] = -(d1 / d2) * F[k, 0] / F[k, 1]
+    mu[0] = 1.0 / MU_END
+    mu[-1] = MU_END
+    return np.clip(mu, 1.0 / MU_END, MU_END)
+
+
+@njit(cache=True)
+def polish_front(frames, jtypes, Q, mu, lb, ub, target, euler0, use_euler, max_iter):
+    """Refine every row of Q (changed in place) with its weight; returns the trial count."""
+    total = 0
+    for k in range(Q.shape[0]):
+        total += weighted_lm(frames, jtypes, Q[k], lb, ub, target, euler0, use_euler, mu[k],
+                             max_iter)
+    return total
