@@ -98,7 +98,12 @@ def test_builtin_specs_follow_the_paper():
         assert (s.mode, s.runs, s.pop_size, s.max_iter, s.archive_size, s.metric) == (
             "biobjective", 20, 100, 1000, 100, "euler")
         assert s.ref == PAPER_POSES[pose][1] and s.targets.pose == pose
-        assert [a.method for a in s.algorithms] == [*AVAILABLE, "MOEOSMA-LM"]  # eosma's hybrid
+        codes = [n for n in ("MOSMA", "MOALO") if n in AVAILABLE]  # the published codes
+        assert [a.label for a in s.algorithms] == [*AVAILABLE, *(f"{n}-code" for n in codes),
+                                                   "MOEOSMA-LM"]  # and eosma's hybrid
+        assert [a.method for a in s.algorithms] == [*AVAILABLE, *codes, "MOEOSMA-LM"]
+        assert all(dict(a.params) == {"code_variant": 1.0} for a in s.algorithms
+                   if a.label.endswith("-code"))
         assert "MOEOSMA" in AVAILABLE
         assert len(s.notes) == len(SKIPPED)
         np.testing.assert_array_equal(make_targets(s), [PAPER_POSES[pose][0]])
@@ -306,3 +311,16 @@ def test_report_matches_the_store(bench_dir):
         first["F"][0].tolist()
     assert [float(points[0][f"q{i}"]) for i in range(1, 8)] == first["q"][0].tolist()
     assert "This spec differs" in md and "(complete)" in md and "median-HV run" in md
+
+
+def test_paper_rows_go_to_the_algorithm_and_its_published_code_only():
+    from eosma.bench.mo_report import _paper_context
+
+    spec = ExperimentSpec.from_dict({
+        "mode": "biobjective", "targets": {"pose": "P1"},
+        "algorithms": ["MOEOSMA", "MOEOSMA-LM",
+                       {"name": "MOSMA", "label": "MOSMA-code", "params": {"code_variant": 1}},
+                       {"name": "MOEOSMA", "label": "MOEOSMA-q0", "params": {"q": 0.0}}]})
+    _, caption, rows, _ = _paper_context(spec)
+    assert caption == "Table 8, P1" and set(rows) == {"MOEOSMA", "MOSMA-code"}
+    assert rows["MOSMA-code"] == TABLE8["P1"]["MOSMA"]

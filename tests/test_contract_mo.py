@@ -25,6 +25,9 @@ def _available():
 
 
 ALGORITHMS = _available()
+# every algorithm with its defaults, and the code variants that reproduce published code
+VARIANTS = [(name, {}) for name in ALGORITHMS] + [
+    (name, {"code_variant": 1.0}) for name in ("MOSMA", "MOALO") if name in ALGORITHMS]
 
 
 def zdt1(n=5):
@@ -44,11 +47,11 @@ def test_spec_is_complete(name):
     assert spec.multiobjective and spec.name == name and spec.citation
 
 
-@pytest.mark.parametrize("name", ALGORITHMS)
-def test_bounds_budget_archive(name):
+@pytest.mark.parametrize("name, params", VARIANTS)
+def test_bounds_budget_archive(name, params):
     problem, seen = zdt1()
     res = minimize_multi(problem, name, seed=1, pop_size=20, max_iter=40, archive_size=15,
-                         max_nfev=611)
+                         max_nfev=611, **params)
     points = np.vstack(seen)
     assert res.nfev == points.shape[0] <= 611
     assert np.all(points >= 0) and np.all(points <= 1)
@@ -58,12 +61,12 @@ def test_bounds_budget_archive(name):
     np.testing.assert_allclose(problem(res.X), res.F)
 
 
-@pytest.mark.parametrize("name", ALGORITHMS)
-def test_same_seed_same_front(name):
+@pytest.mark.parametrize("name, params", VARIANTS)
+def test_same_seed_same_front(name, params):
     problem, _ = zdt1()
-    a = minimize_multi(problem, name, seed=3, pop_size=20, max_iter=30)
-    b = minimize_multi(problem, name, seed=3, pop_size=20, max_iter=30)
-    c = minimize_multi(problem, name, seed=4, pop_size=20, max_iter=30)
+    a = minimize_multi(problem, name, seed=3, pop_size=20, max_iter=30, **params)
+    b = minimize_multi(problem, name, seed=3, pop_size=20, max_iter=30, **params)
+    c = minimize_multi(problem, name, seed=4, pop_size=20, max_iter=30, **params)
     np.testing.assert_array_equal(a.F, b.F)
     assert not np.array_equal(a.F, c.F)
 

@@ -338,13 +338,35 @@ def test_moda_demo_zdt1_and_zdt2():
     ("MOGWO", "P1", {}, 4.94830, 0.08276),
     ("MODA", "P2", {}, 4.16979, 0.09992),
     ("MOALO", "P2", {"code_variant": 1.0}, 4.19377, 0.08250),
+    ("MOSMA", "P2", {"code_variant": 1.0}, 4.00487, 0.05168),
+    ("MOSMA", "P1", {"code_variant": 1.0}, 4.65143, 0.06950),
 ])
 def test_table8_hypervolume(method, pose, params, mean, std):
     """Yin et al. (2022) Table 8, HV of 20 runs (N = 100, 1000 iterations, archive 100) on the
     7-DOF arm: one full run (seed 0) must lie within three standard deviations of the paper's
     mean (capped by the largest HV possible at P2, the reference box 4.280170). MOALO with its
-    authors' selection (``code_variant = 1``), which is what matches the table."""
+    authors' selection (``code_variant = 1``) and MOSMA as the MATLAB code of the paper's
+    ref. 35 (``code_variant = 1``), which are what match the table."""
     from eosma.ik.pareto import PAPER_POSES, pareto_ik
 
     res = pareto_ik("paper7dof", PAPER_POSES[pose][0], method=method, seed=0, **params)
     assert mean - 3 * std < res.hypervolume < mean + 3 * std
+
+
+def test_premkumar_elite_selection_by_hand():
+    """cleanup_batspop: whole fronts keep their order, the front that overflows N is cut by
+    crowding distance (descending, ties by position)."""
+    from eosma.optim.baselines.mosma import _elite_select
+
+    RF = np.array([[3.0, 3.0],               # front 2
+                   [0.0, 4.0], [1.0, 2.0],   # front 1
+                   [4.0, 4.0],               # front 3
+                   [2.0, 1.0], [4.0, 0.0],   # front 1
+                   [3.5, 2.5], [2.5, 3.5], [5.0, 1.0]])  # front 2
+    RX = np.arange(9.0)[:, None]
+    EX, EF = np.empty((6, 1)), np.empty((6, 2))
+    _elite_select(RX, RF, 6, EX, EF)
+    # front 1 (rows 1, 2, 4, 5) whole, in order; front 2 (0, 6, 7, 8) gives its two of
+    # infinite crowding, the extremes in f1 / f2 (rows 7: f1 = 2.5, and 8: f1 = 5.0)
+    assert EX[:4, 0].tolist() == [1.0, 2.0, 4.0, 5.0]
+    assert sorted(EX[4:, 0].tolist()) == [7.0, 8.0]

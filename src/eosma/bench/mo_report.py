@@ -89,7 +89,11 @@ def _paper_context(spec: ExperimentSpec) -> tuple[str | None, str | None, dict, 
         note += (f" Our Friedman ranks are among this spec's {_n(len(labels), 'algorithm')}"
                  + (f" (not run here: {', '.join(sorted(set(MO_ALGORITHMS) - labels))})"
                     if set(MO_ALGORITHMS) - labels else "") + ".")
-    return pose, caption, TABLE8[pose], note
+    # a label of the table, or the published-code variant of one, gets the paper's row
+    rows = {a.label: TABLE8[pose][a.method] for a in spec.algorithms
+            if a.method in TABLE8[pose] and (a.label == a.method
+                                             or dict(a.params) == {"code_variant": 1.0})}
+    return pose, caption, rows, note
 
 
 def _results_table(table: list[HVStats], reference: str, box: float) -> list[str]:

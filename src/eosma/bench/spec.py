@@ -434,8 +434,9 @@ def builtin_spec(name: str) -> ExperimentSpec:
     """``scenario1`` (position) or ``scenario2`` (pose): every single-objective algorithm of
     the registry, 100 random targets, one run each, Table 3's budget, the paper's rule.
     ``mo-p1`` / ``mo-p2``: every multi-objective algorithm of the registry whose module
-    imports (the others are skipped, with a note in ``notes``) and eosma's MOEOSMA-LM, on
-    the paper's pose P1 / P2,
+    imports (the others are skipped, with a note in ``notes``), the published-code variants
+    of MOSMA (the paper's ref. 35) and MOALO (labels ``MOSMA-code``, ``MOALO-code``), and
+    eosma's MOEOSMA-LM, on the paper's pose P1 / P2,
     20 runs, N = 100, 1000 iterations, archive 100, metric euler (Eq. 30), the paper's HV
     reference point."""
     modes = {"scenario1": "position", "scenario2": "pose"}
@@ -447,10 +448,13 @@ def builtin_spec(name: str) -> ExperimentSpec:
                             + "; ".join(notes))
         from eosma.ik.pareto import HYBRID, HYBRID_BASE
 
+        entries = [AlgorithmEntry(n, n) for n in names]
+        # the authors' published codes where they differ from their papers' text
+        entries += [AlgorithmEntry(n, f"{n}-code", {"code_variant": 1.0})
+                    for n in CODE_VARIANTS if n in names]
         if HYBRID_BASE in names:  # eosma's hybrid, beside the paper's algorithms
-            names = [*names, HYBRID]
-        return ExperimentSpec(name=name, mode=MULTIOBJECTIVE,
-                              algorithms=tuple(AlgorithmEntry(n, n) for n in names),
+            entries.append(AlgorithmEntry(HYBRID, HYBRID))
+        return ExperimentSpec(name=name, mode=MULTIOBJECTIVE, algorithms=tuple(entries),
                               targets=TargetSpec(count=None, pose=poses[name]),
                               runs=PAPER_MO_RUNS, archive_size=PAPER_ARCHIVE, metric="euler",
                               notes=tuple(notes))
@@ -461,6 +465,7 @@ def builtin_spec(name: str) -> ExperimentSpec:
 
 
 BUILTIN = ("scenario1", "scenario2", "mo-p1", "mo-p2")
+CODE_VARIANTS = ("MOSMA", "MOALO")  # ``code_variant = 1``: the authors' MATLAB code
 
 
 def paper_pose(spec: ExperimentSpec) -> str | None:

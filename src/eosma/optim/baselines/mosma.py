@@ -35,6 +35,32 @@ sorting + crowding distance"; each is a stated choice:
 From SMA's code: one iteration clips every agent to the box, evaluates all N, updates the
 archive, then moves every agent in place (vb, vc, r, A, B per dimension, r·p test per
 dimension); no separate initial evaluation, N·max_t evaluations in all; t = 1 … T.
+
+``code_variant = 1``: the MOSMA the EOSMA paper cites as its ref. 35 (Premkumar, Jangir,
+Sowmya, Alhelou, Heidari, Chen, "MOSMA: Multi-objective slime mould algorithm based on elitist
+non-dominated sorting", IEEE Access 9:3229–3248, 2021), as its published MATLAB code
+(``MOSMA.m``, ``solutions_sorting.m``, ``cleanup_batspop.m``) does it, quirks included:
+
+* the elite set E (N rows) is the initial population sorted by front (stable), then each
+  iteration the best N of E ∪ S by front and crowding distance (NSGA-II's selection; full
+  fronts keep their order, the last one is sorted by crowding, descending, stable);
+* the food of agent j is the difference E_j − E_1 of two elite positions;
+* p = tanh|f_j − food| per dimension, with f_j the first objective of agent j in the
+  *initial* population (never updated), and the test r < p holds when it holds in every
+  dimension (MATLAB's ``if`` on a vector); then X_j = food + v·(W_j·X_A − X_B) with v = vb
+  ∈ [−a, a] if it holds, else vc ∈ [−b, b]; one r, A, B per agent; relocation with
+  probability 0.03 (one scalar rand);
+* W is ranked on the first *decision variable* of the previous iteration's agents
+  (``sort(Sol)`` sorts the matrix by columns and reads column 1), with one rand per agent;
+  all W = 1 in the first iteration (S starts as zeros);
+* X keeps the unclipped moves, S_j = X_j clipped to the box is evaluated at once, and S_j
+  replaces E_1 when it is ≤ E_1 in every objective;
+* the result is the non-dominated, duplicate-free part of the final E (the code returns all
+  of E; the HV is the same). N·(max_t + 1) evaluations.
+
+Crowding distance of a front with a zero range in one objective: that objective adds
+nothing here (:mod:`eosma.optim.baselines._nds`); the code gives the interior members ∞
+there, which only reorders ties.
 """
 
 from __future__ import annotations
@@ -52,6 +78,7 @@ from eosma.optim.baselines._nds import (
     first_front,
 )
 from eosma.optim.baselines.sma import approach_food, draw_weights, relocate, sma_coefficients
+from eosma.optim.pareto import all_finite
 
 _EPS = np.finfo(np.float64).eps
 _LEADER_FRACTION = 0.1
@@ -102,8 +129,119 @@ def archive_merge(AX, AF, count, X, F, capacity):
 
 
 @njit(cache=True)
+def _elite_order(F):
+    """Rows of F (finite first) by front, stable; the last front that fills N is the caller's
+    to cut: returns (order, rank, crowding) with each front's members in index order."""
+    n = F.shape[0]
+    finite = np.ones(n, dtype=np.bool_)
+    for i in range(n):
+        finite[i] = all_finite(F[i])
+    good = np.where(finite)[0]
+    rank = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
+    crowd = np.zeros(n)
+    r = fast_nondominated_sort(F[good])
+    d = crowding_by_front(F[good], r)
+    for k in range(good.shape[0]):
+        rank[good[k]] = r[k]
+        crowd[good[k]] = d[k]
+    return np.argsort(rank, kind="mergesort"), rank, crowd
+
+
+@njit(cache=True)
+def _elite_select(RX, RF, N, EX, EF):
+    """cleanup_batspop: the best N rows of (RX, RF) into (EX, EF), full fronts in order, the
+    front that overflows by crowding distance, descending (stable)."""
+    order, rank, crowd = _elite_order(RF)
+    n = 0
+    k = 0
+    while n < N and k < order.shape[0]:
+        r = rank[order[k]]
+        end = k
+        while end < order.shape[0] and rank[order[end]] == r:
+            end += 1
+        front = order[k:end]
+        if n + front.shape[0] > N:
+            front = front[np.argsort(-crowd[front], kind="mergesort")][:N - n]
+        for i in front:
+            EX[n] = RX[i]
+            EF[n] = RF[i]
+            n += 1
+        k = end
+
+
+@njit(cache=True)
+def _premkumar_kernel(problem, lb, ub, X0, max_iter, max_nfev, capacity, rng, z):
+    N, D = X0.shape
+    M = problem[1]
+    f0 = np.empty((N, M))
+    nfev = evaluate_multi_budget(problem, X0, f0, 0, max_nfev)
+    EX = np.empty((N, D))
+    EF = np.empty((N, M))
+    _elite_select(X0, f0, N, EX, EF)
+    X = np.zeros((N, D))
+    S = np.zeros((N, D))
+    SF = np.full((N, M), np.inf)
+    W = np.ones(N)
+    RX = np.empty((2 * N, D))
+    RF = np.empty((2 * N, M))
+    food = np.empty(D)
+    nit = 0
+    for t in range(1, max_iter + 1):
+        if nfev >= max_nfev:
+            break
+        nit = t
+        # weights: ranked on S[:, 0] (sort(Sol) reads its first column), one rand per agent
+        order = np.argsort(S[:, 0], kind="mergesort")
+        best_v = S[order[0], 0]
+        den = best_v - S[order[N - 1], 0] + _EPS
+        for k in range(N):
+            i = order[k]
+            val = np.log10((best_v - S[i, 0]) / den + 1.0)
+            W[i] = 1.0 + rand(rng) * val if k + 1 <= N / 2 else 1.0 - rand(rng) * val
+        a, b = sma_coefficients(t, max_iter)
+        for j in range(N):
+            for d in range(D):
+                food[d] = EX[j, d] - EX[0, d]
+            if rand(rng) < z:
+                relocate(X, j, lb, ub, rng)
+            else:
+                r = rand(rng)
+                A = randint(rng, N)
+                B = randint(rng, N)
+                all_below = True
+                for d in range(D):
+                    if not r < np.tanh(abs(f0[j, 0] - food[d])):
+                        all_below = False
+                        break
+                lim = a if all_below else b
+                for d in range(D):
+                    v = lim * (2.0 * rand(rng) - 1.0)
+                    X[j, d] = food[d] + v * (W[j] * X[A, d] - X[B, d])
+            for d in range(D):
+                S[j, d] = min(max(X[j, d], lb[d]), ub[d])
+            nfev += evaluate_multi_budget(problem, S[j:j + 1], SF[j:j + 1], nfev, max_nfev)
+            if all_finite(SF[j]):
+                le = True
+                for k in range(M):
+                    if not SF[j, k] <= EF[0, k]:
+                        le = False
+                if le:
+                    EX[0] = S[j]
+                    EF[0] = SF[j]
+        RX[:N] = EX
+        RF[:N] = EF
+        RX[N:] = S
+        RF[N:] = SF
+        _elite_select(RX, RF, N, EX, EF)
+    KX, KF = first_front(EX, EF, capacity)
+    return KX, KF, nfev, nit
+
+
+@njit(cache=True)
 def mosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     z = params[0]
+    if params[1] != 0.0:
+        return _premkumar_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, z)
     N, D = X.shape
     M = problem[1]
     X = X.copy()
@@ -140,13 +278,15 @@ def mosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
 MOSMA = AlgorithmSpec(
     name="MOSMA",
     kernel=mosma_kernel,
-    params={"z": 0.03},
+    params={"z": 0.03, "code_variant": 0.0},
     pop_size=100,
     max_iter=1000,
     citation="Houssein, Mahdy, Shebl, Manzoor, Sarkar, Mohamed (2022), Expert Syst. Appl. "
-             "187:115870 (MOSMA); SMA moves of Li, Chen, Wang, Heidari, Mirjalili (2020), "
+             "187:115870 (MOSMA); code_variant=1: Premkumar, Jangir, Sowmya, Alhelou, Heidari, "
+             "Chen (2021), IEEE Access 9:3229-3248, as its MATLAB code; SMA moves of Li, Chen, "
+             "Wang, Heidari, Mirjalili (2020), "
              "Future Gener. Comput. Syst. 111:300-323, Eq. 2.1-2.7",
     multiobjective=True,
-    evals_per_iter=lambda n, p: float(n),
+    evals_per_iter=lambda n, p: float(n),  # code_variant: N more, the initial evaluation
     min_pop_size=2,
 )
