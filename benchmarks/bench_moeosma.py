@@ -1,7 +1,7 @@
 """MOEOSMA at the paper's poses P1 and P2 (20 runs each, N = 100, 1000 iterations, archive
 100): hypervolume with the paper's reference points and time per run (not a test).
 
-    python benchmarks/bench_moeosma.py [--runs 20] [--seed 2022]
+    python benchmarks/bench_moeosma.py [--runs 20] [--seed 2022] [--method MOEOSMA-LM]
 """
 
 from __future__ import annotations
@@ -37,7 +37,8 @@ def main() -> None:
               f"min {hv.min():.6f} max {hv.max():.6f}; runs at the largest HV "
               f"{box:.6f}: {int(np.sum(np.round(hv, 6) >= np.round(box, 6)))}; "
               f"time median {np.median(times):.3f} s")
-        print(f"    paper: HV mean {p['mean']} std {p['std']}, time {p['time_s']} s (MATLAB)")
+        print(f"    paper (MOEOSMA): HV mean {p['mean']} std {p['std']}, time {p['time_s']} s "
+              f"(MATLAB), {p['time_s'] / np.median(times):.0f}× our median")
 
 
 if __name__ == "__main__":
