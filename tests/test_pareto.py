@@ -175,3 +175,21 @@ def test_fast_merge_equals_the_filter_of_the_union(rng):
         n, changed = _merge_nondominated(AX, AF, len(A), X, F)
         np.testing.assert_array_equal(AF[:n], expected)
         assert changed == (n != len(A) or not np.array_equal(AF[:n], A))
+
+
+def test_moeosma_lm_geodesic_on_panda():
+    """Any robot and the geodesic metric: a reachable pose gives an exact solution (both
+    errors at round-off), a pose out of reach a front whose position errors are at least the
+    distance past the reach."""
+    chain = get_robot("panda")
+    reachable = chain.fk(0.5 * (chain.lower + chain.upper) + 0.1)
+    res = pareto_ik(chain, reachable, metric="geodesic", seed=2, pop_size=30, max_iter=100,
+                    archive_size=30)
+    assert res.F[:, 0].min() < 1e-9 and res.F[np.argmin(res.F.sum(1))].sum() < 1e-9
+    far = reachable.copy()
+    far[:3, 3] = [2.0, 0.0, 0.3]
+    out = pareto_ik(chain, far, metric="geodesic", seed=2, pop_size=30, max_iter=100,
+                    archive_size=30)
+    distance = np.linalg.norm(far[:3, 3] - chain.frames[0, :, 3])
+    assert out.hypervolume is None and out.F[:, 0].min() >= distance - chain.reach - 1e-9
+    assert nondominated_mask(out.F).all() and len(out.F) <= 30
