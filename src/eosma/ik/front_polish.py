@@ -13,6 +13,7 @@ error, least posture error). Residual e = (p_target − p, √μ·δ) with δ = 
 target minus those of q (Jacobian of the angles by central differences, h = 1e-6) or the
 rotation vector of R_target·Rᵀ (geometric Jacobian); steps as in :mod:`eosma.ik.polish`
 (damped, projected onto the joint box, kept only when ‖e‖² falls).
+:func:`eosma.ik.pareto.pareto_ik` polishes random joint vectors too, with log-spaced weights.
 """
 
 from __future__ import annotations

@@ -86,10 +86,13 @@ def pareto_ik(
     The hypervolume uses ``ref``, or the paper's reference point for its poses P1 and P2.
 
     ``method="MOEOSMA-LM"`` (the default) is eosma's hybrid, not the paper's (that is
-    ``method="MOEOSMA"``): the MOEOSMA run (same settings)
-    is followed by a weighted least-squares polish of every archive member
-    (:mod:`eosma.ik.front_polish`), and the polished points are merged into the archive by the
-    same update rules. Its ``nfev`` adds the polish's trial points; its ``time_s`` the polish.
+    ``method="MOEOSMA"``): the MOEOSMA run (same settings, its own seed stream) is followed by
+    a weighted least-squares polish (:mod:`eosma.ik.front_polish`) of every archive member
+    and of ``archive_size`` random joint vectors (weights μ log-spaced over [1e-3, 1e3], so
+    that a basin the archive missed, an exact solution above all, is still found); the
+    polished points are merged into the archive by the same update rules (steps 1–5). Its
+    ``nfev`` adds, per polished point, its start, each trial step and its final scoring
+    (Jacobians are not counted); its ``time_s`` adds the polish.
     """
     chain = get_robot(robot)
     tgt = as_target(target)
@@ -101,8 +104,8 @@ def pareto_ik(
         global_seed, merge_seed = np.random.SeedSequence(seed).spawn(2)
         res = minimize_multi(problem, HYBRID_BASE, seed=global_seed, pop_size=pop_size,
                              max_iter=max_iter, archive_size=archive_size, **params)
-        X, F, nfev, elapsed = _polish_archive(chain, tgt, metric, res.X, res.F,
-                                              res.settings["archive_size"], merge_seed)
+        X, F, nfev, elapsed = _polish_archive(chain, tgt, problem, metric == "euler", res.X,
+                                              res.F, res.settings["archive_size"], merge_seed)
         name, nfev, time_s = HYBRID, res.nfev + nfev, res.time_s + elapsed
     else:
         res = minimize_multi(problem, method, seed=seed, pop_size=pop_size,
@@ -119,13 +122,12 @@ def pareto_ik(
                         method=name, nfev=nfev, time_s=time_s, seed=seed)
 
 
-def _polish_archive(chain: Chain, tgt, metric: str, AX: np.ndarray, AF: np.ndarray,
-                    capacity: int, seed: np.random.SeedSequence):
-    """MOEOSMA-LM's second phase: polish each member, merge into the archive (steps 1–5)."""
-    problem = ik_problem(chain, tgt, mode="biobjective", metric=metric)
+def _polish_archive(chain: Chain, tgt, problem, use_euler: bool, AX: np.ndarray,
+                    AF: np.ndarray, capacity: int, seed: np.random.SeedSequence):
+    """MOEOSMA-LM's second phase: polish each member and as many random starts, merge them
+    into the archive; returns (X, F, evaluations, seconds)."""
     target34 = np.ascontiguousarray(tgt.matrix[:3, :])
     euler0 = np.zeros(3) if tgt.euler is None else np.asarray(tgt.euler, dtype=float)
-    use_euler = metric == "euler"
     if not polish_front.signatures:  # load (or compile) the kernel before the clock starts
         polish_front(chain.frames, chain.joint_types, AX[:1].copy(), np.ones(1), chain.lower,
                      chain.upper, target34, euler0, use_euler, 1)
@@ -147,4 +149,4 @@ def _polish_archive(chain: Chain, tgt, metric: str, AX: np.ndarray, AF: np.ndarr
     ranks = np.zeros(capacity + Q.shape[0], dtype=np.int64)
     count = archive_update(BX, BF, n, Q, FQ, capacity, rng, ranks)
     elapsed = time.perf_counter() - t0
-    return BX[:count].copy(), BF[:count].copy(), int(trials) + Q.shape[0], elapsed
+    return BX[:count].copy(), BF[:count].copy(), int(trials) + 2 * Q.shape[0], elapsed
