@@ -26,65 +26,71 @@ from eosma.kinematics._kernels import euler_eq26, fk34, fk_jacobian
 
 MU_END = 1e10  # weight at the ends of the front: 1/MU_END for the least position error
 _H = 1e-6  # central-difference step for the Jacobian of Eq. 26's angles
+REL_TOL = 1e-10  # stop when a step lowers ‖e‖² by less than this fraction
 
 
 @njit(cache=True, error_model="numpy")
-def _weighted(frames, jtypes, q, target, euler0, use_euler, s, T, Jg, J, e, ang, Th, ang_h, qh):
-    """Fill J (6×n) and e (6) for weight s = √μ at q; return ‖e‖²."""
-    n = q.shape[0]
-    fk_jacobian(frames, jtypes, q, T, Jg)
+def _cost(frames, jtypes, q, target, euler0, use_euler, s, T, e, ang):
+    """Fill e (6) with the weighted residual at q (s = √μ); return ‖e‖²."""
+    fk34(frames, jtypes, q, T)
     if use_euler:
         _residual(T, target, False, e)
         euler_eq26(T, ang)
         for k in range(3):
-            e[3 + k] = s * (euler0[k] - ang[k])
-        for j in range(n):
-            qh[:] = q
-            qh[j] = q[j] + _H
-            fk34(frames, jtypes, qh, Th)
-            euler_eq26(Th, ang_h)
-            for k in range(3):
-                J[3 + k, j] = ang_h[k]
-            qh[j] = q[j] - _H
-            fk34(frames, jtypes, qh, Th)
-            euler_eq26(Th, ang_h)
-            for k in range(3):
-                J[3 + k, j] = s * (J[3 + k, j] - ang_h[k]) / (2.0 * _H)
+            e[3 + k] = euler0[k] - ang[k]
     else:
         _residual(T, target, True, e)
-        for k in range(3):
-            e[3 + k] *= s
-        for j in range(n):
-            for k in range(3):
-                J[3 + k, j] = s * Jg[3 + k, j]
-    for j in range(n):
-        for k in range(3):
-            J[k, j] = Jg[k, j]
     cost = 0.0
     for k in range(6):
+        if k >= 3:
+            e[k] *= s
         cost += e[k] * e[k]
     return cost
 
 
 @njit(cache=True, error_model="numpy")
+def _jacobian(frames, jtypes, q, use_euler, s, T, Jg, J, ang, qh):
+    """Fill J (6×n), the Jacobian of the weighted residual's model at q."""
+    n = q.shape[0]
+    fk_jacobian(frames, jtypes, q, T, Jg)
+    for j in range(n):
+        for k in range(3):
+            J[k, j] = Jg[k, j]
+            J[3 + k, j] = s * Jg[3 + k, j]
+    if not use_euler:
+        return
+    for j in range(n):
+        qh[:] = q
+        qh[j] = q[j] + _H
+        fk34(frames, jtypes, qh, T)
+        euler_eq26(T, ang)
+        for k in range(3):
+            J[3 + k, j] = ang[k]
+        qh[j] = q[j] - _H
+        fk34(frames, jtypes, qh, T)
+        euler_eq26(T, ang)
+        for k in range(3):
+            J[3 + k, j] = s * (J[3 + k, j] - ang[k]) / (2.0 * _H)
+
+
+@njit(cache=True, error_model="numpy")
 def weighted_lm(frames, jtypes, q, lb, ub, target, euler0, use_euler, mu, max_iter):
     """Projected Levenberg–Marquardt on f1² + μ·f2² from q (changed in place); returns the
-    number of trial points evaluated."""
+    number of trial points evaluated. The Jacobian is formed again only after a step is
+    kept; a run stops when a kept step lowers the cost by less than ``REL_TOL`` of it, the
+    step vanishes, or the damping has grown past use."""
     n = q.shape[0]
     s = np.sqrt(mu)
     T = np.empty((3, 4))
-    Th = np.empty((3, 4))
     Jg = np.empty((6, n))
     J = np.empty((6, n))
-    J_new = np.empty((6, n))
     e = np.zeros(6)
     e_new = np.zeros(6)
     ang = np.empty(3)
-    ang_h = np.empty(3)
     qh = np.empty(n)
     q_new = np.empty(n)
-    cost = _weighted(frames, jtypes, q, target, euler0, use_euler, s, T, Jg, J, e, ang, Th,
-                     ang_h, qh)
+    cost = _cost(frames, jtypes, q, target, euler0, use_euler, s, T, e, ang)
+    _jacobian(frames, jtypes, q, use_euler, s, T, Jg, J, ang, qh)
     lam = 1e-2 * max(1.0, s)
     trials = 0
     while trials < max_iter and cost > 1e-30:
@@ -92,20 +98,23 @@ def weighted_lm(frames, jtypes, q, lb, ub, target, euler0, use_euler, mu, max_it
         for k in range(6):
             A[k, k] += lam * lam
         dq = J.T @ np.linalg.solve(A, e)
+        moved = 0.0
         for j in range(n):
             q_new[j] = min(max(q[j] + dq[j], lb[j]), ub[j])
+            moved = max(moved, abs(q_new[j] - q[j]))
+        if moved == 0.0:
+            break
         trials += 1
-        cost_new = _weighted(frames, jtypes, q_new, target, euler0, use_euler, s, T, Jg,
-                             J_new, e_new, ang, Th, ang_h, qh)
+        cost_new = _cost(frames, jtypes, q_new, target, euler0, use_euler, s, T, e_new, ang)
         if cost_new < cost:
             gain = cost - cost_new
             q[:] = q_new
-            J[:, :] = J_new
             e[:] = e_new
             cost = cost_new
             lam = max(lam / 3.0, 1e-12)
-            if gain <= 1e-15 * cost:
+            if gain <= REL_TOL * cost:
                 break
+            _jacobian(frames, jtypes, q, use_euler, s, T, Jg, J, ang, qh)
         else:
             lam *= 4.0
             if lam > 1e8 * max(1.0, s):
