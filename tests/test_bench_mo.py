@@ -22,13 +22,13 @@ from eosma.bench.spec import (
     importable_algorithms,
     load_spec,
 )
-from eosma.bench.stats import compare_hv, reaches_box
+from eosma.bench.stats import compare_hv, reaches_box, reference_front
 from eosma.bench.store import TIMING_FIELDS, Store
 from eosma.bench.targets import make_targets
 from eosma.bench.worker import run_task
 from eosma.cli import main
 from eosma.ik.pareto import PAPER_POSES
-from eosma.optim.indicators import hypervolume
+from eosma.optim.indicators import hypervolume, igd
 from eosma.optim.pareto import nondominated_mask
 
 AVAILABLE, SKIPPED = importable_algorithms(multiobjective=True)
@@ -311,6 +311,22 @@ def test_report_matches_the_store(bench_dir):
         first["F"][0].tolist()
     assert [float(points[0][f"q{i}"]) for i in range(1, 8)] == first["q"][0].tolist()
     assert "This spec differs" in md and "(complete)" in md and "median-HV run" in md
+    # IGD of each run against the reference front the report names, in the CSV and the JSON
+    front = np.array(data["igd_reference"]["points"])
+    assert data["igd_reference"]["kind"] in ("exact", "union") and "(IGD)" in md
+    for r, row in zip(rows, table, strict=True):
+        assert float(row["igd"]) == pytest.approx(igd(r["F"], front), rel=1e-12)
+    for label in LABELS:
+        mine = [float(row["igd"]) for row in table if row["algorithm"] == label]
+        assert data["algorithms"][label]["igd_mean"] == pytest.approx(np.mean(mine))
+
+
+def test_reference_front_by_hand():
+    fronts = [np.array([[1.0, 2.0], [2.0, 1.0]]), np.array([[0.5, 3.0], [1.5, 2.5]])]
+    front, kind = reference_front(fronts)
+    assert kind == "union" and front.tolist() == [[1.0, 2.0], [2.0, 1.0], [0.5, 3.0]]
+    front, kind = reference_front([*fronts, np.array([[3e-13, 1e-13], [0.0, 0.2]])])
+    assert kind == "exact" and front.tolist() == [[0.0, 0.0]]
 
 
 def test_paper_rows_go_to_the_algorithm_and_its_published_code_only():

@@ -24,7 +24,10 @@ from eosma.bench.stats import (
     box_hypervolume,
     compare_hv,
     reaches_box,
+    reference_front,
+    summarize_igd,
 )
+from eosma.optim.indicators import igd
 
 FIGURES = {"fronts": "fronts.png", "fronts_all": "fronts_all_runs.png",
            "hv": "hv_boxplot.png", "wilcoxon": "wilcoxon.png"}
@@ -110,6 +113,23 @@ def _results_table(table: list[HVStats], reference: str, box: float) -> list[str
     return lines
 
 
+def _igd_section(table: list[HVStats], igd_stats: dict[str, dict], kind: str,
+                 n_ref: int) -> list[str]:
+    if kind == "exact":
+        what = ("the single point (0, 0): some run found an exact solution (both errors ≤ "
+                "1e-12), which dominates every other point, so it is the whole Pareto front; "
+                "IGD is then the distance from (0, 0) to the nearest member")
+    else:
+        what = (f"the best front known, the non-dominated union of every stored run's front "
+                f"({_n(n_ref, 'point')}; no run found an exact solution)")
+    lines = [f"IGD (moocore) of each run's final front against {what}; lower is better.", "",
+             "| Algorithm | IGD mean | IGD median |", "|---|---|---|"]
+    for s in table:
+        g = igd_stats[s.algorithm]
+        lines.append(f"| {s.algorithm} | {_fmt(g['igd_mean'])} | {_fmt(g['igd_median'])} |")
+    return lines
+
+
 def _paper_table(table: list[HVStats], paper: dict) -> list[str]:
     lines = ["| Algorithm | HV mean ours | HV mean paper | HV std ours | HV std paper | FR ours | "
              "FR paper | Rank ours | Rank paper | Time ours (s) | Time paper (s) |",
@@ -127,8 +147,8 @@ def _paper_table(table: list[HVStats], paper: dict) -> list[str]:
 def _write_results_csv(path: Path, rows: list[dict], ref) -> None:
     head = ["algorithm", "target", "run", "method", "params", "seed_spawn_key", "seed_int",
             "hypervolume", "reaches_box", "front_size", "knee", "knee_position_error",
-            "knee_orientation_error", "min_position_error", "min_orientation_error", "nfev",
-            "time_s", "task_time_s"]
+            "knee_orientation_error", "min_position_error", "min_orientation_error", "igd",
+            "nfev", "time_s", "task_time_s"]
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(head)
@@ -139,7 +159,8 @@ def _write_results_csv(path: Path, rows: list[dict], ref) -> None:
                         r["seed"]["int"], repr(r["hypervolume"]),
                         int(reaches_box(r["hypervolume"], ref)), len(F), r["knee"],
                         repr(float(F[r["knee"], 0])), repr(float(F[r["knee"], 1])),
-                        repr(float(F[:, 0].min())), repr(float(F[:, 1].min())), r["nfev"],
+                        repr(float(F[:, 0].min())), repr(float(F[:, 1].min())),
+                        repr(r["igd"]), r["nfev"],
                         repr(r["time_s"]), repr(r["task_time_s"])])
 
 
@@ -191,7 +212,7 @@ def _target_text(spec: ExperimentSpec, target: np.ndarray, pose: str | None) -> 
 
 def _markdown(spec: ExperimentSpec, target: np.ndarray, n_rows: int, n_expected: int,
               table: list[HVStats], fr: Friedman, reference: str, sessions: list[dict],
-              made: list[str], medians: dict[str, int]) -> str:
+              made: list[str], medians: dict[str, int], igd_info: tuple) -> str:
     pose, caption, paper, paper_note = _paper_context(spec)
     box = box_hypervolume(spec.ref)
     where = f"{spec.name} ({pose or 'bi-objective'})"
@@ -212,7 +233,8 @@ def _markdown(spec: ExperimentSpec, target: np.ndarray, n_rows: int, n_expected:
           f"p is the two-sided Wilcoxon rank-sum test of {reference} against the algorithm on "
           f"HV; \"runs at r1·r2\" counts runs whose HV equals the box r1·r2 = {box:.6f} (the "
           f"largest HV possible: a front holding (0, 0), an exact solution) to {BOX_DECIMALS} "
-          "decimals.", "", *_results_table(table, reference, box), "", PAIRING, ""]
+          "decimals.", "", *_results_table(table, reference, box), "", PAIRING, "",
+          "## Distance to the front (IGD)", "", *_igd_section(table, *igd_info), ""]
     if caption:
         md += [f"## Beside the paper ({caption})", "", paper_note, "",
                *_paper_table(table, paper), ""]
@@ -251,6 +273,10 @@ def build_mo_report(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: 
     table, fr = compare_hv(rows, labels, spec.ref, reference)
     pose, caption, paper, _ = _paper_context(spec)
     by = {s.algorithm: [r for r in rows if r["algorithm"] == s.algorithm] for s in table}
+    front, kind = reference_front([r["F"] for r in rows]) if rows else (np.zeros((1, 2)), "")
+    for r in rows:
+        r["igd"] = igd(r["F"], front)
+    igd_stats = {lab: summarize_igd([r["igd"] for r in rs]) for lab, rs in by.items()}
     medians = {lab: median_run(rs)["run"] for lab, rs in by.items()}
     n_expected = spec.runs * len(labels)
     where = f"{spec.name} ({pose or 'bi-objective'})"
@@ -259,7 +285,7 @@ def build_mo_report(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: 
              "fronts_csv": out / "fronts.csv", "json": out / "report.json"}
     paths["markdown"].write_text(
         _markdown(spec, targets[0], len(rows), n_expected, table, fr, reference, sessions,
-                  made, medians) + "\n", encoding="utf-8")
+                  made, medians, (igd_stats, kind, len(front))) + "\n", encoding="utf-8")
     _write_results_csv(paths["csv"], rows, spec.ref)
     _write_fronts_csv(paths["fronts_csv"], rows)
     data: dict[str, Any] = {
@@ -267,8 +293,10 @@ def build_mo_report(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: 
         "tasks_stored": len(rows), "tasks_expected": n_expected, "reference": reference,
         "ref": list(spec.ref), "box_hypervolume": box_hypervolume(spec.ref),
         "box_decimals": BOX_DECIMALS, "paper_table": caption,
-        "algorithms": {s.algorithm: {**s.as_dict(), "median_hv_run": medians[s.algorithm],
+        "algorithms": {s.algorithm: {**s.as_dict(), **igd_stats[s.algorithm],
+                                     "median_hv_run": medians[s.algorithm],
                                      "paper": paper.get(s.algorithm)} for s in table},
+        "igd_reference": {"kind": kind, "points": front.tolist()},
         "friedman": {"mean_ranks": fr.mean_ranks, "n_runs": fr.n_targets,
                      "statistic": fr.statistic, "p_value": fr.p_value, "pairing": PAIRING},
         "sessions": sessions, "figures": made, "timing": TIMING_NOTE,

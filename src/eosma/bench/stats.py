@@ -173,6 +173,28 @@ def reaches_box(hv: float, ref: Sequence[float], decimals: int = BOX_DECIMALS) -
     return round(float(hv), decimals) == round(box_hypervolume(ref), decimals)
 
 
+EXACT_TOL = 1e-12  # both errors at most this: an exact solution, to round-off
+
+
+def reference_front(fronts: Sequence[np.ndarray]) -> tuple[np.ndarray, str]:
+    """The front IGD is measured against, and its kind: ``"exact"``, the single point (0, 0),
+    when some run holds an exact solution (both errors ≤ ``EXACT_TOL``: then that point
+    dominates every other, so it is the whole Pareto front), else ``"union"``, the
+    non-dominated, duplicate-free union of all fronts (the best front known)."""
+    from eosma.optim.pareto import nondominated_mask
+
+    stacked = np.vstack([np.asarray(F, dtype=float) for F in fronts])
+    if np.any(np.all(stacked <= EXACT_TOL, axis=1)):
+        return np.zeros((1, stacked.shape[1])), "exact"
+    return stacked[nondominated_mask(stacked)], "union"
+
+
+def summarize_igd(values: Sequence[float]) -> dict[str, float]:
+    """Mean and median IGD of one algorithm's runs."""
+    v = np.asarray(values, dtype=float)
+    return {"igd_mean": float(v.mean()), "igd_median": float(np.median(v))}
+
+
 def summarize_hv(label: str, hv: Sequence[float], times: Sequence[float],
                  nfev: Sequence[float], ref: Sequence[float]) -> HVStats:
     """Table 8 row of one algorithm from its runs' HV, times and evaluations."""
