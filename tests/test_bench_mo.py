@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 import pytest
+from helpers import table_rows
 
 from eosma.bench.paper_tables import TABLE8
 from eosma.bench.report import _fmt
@@ -250,18 +251,6 @@ def test_paper_table8_as_printed():
 
 
 # ---------------------------------------------------------------------- report
-def table_rows(markdown: str, header_start: str) -> dict[str, list[str]]:
-    lines = markdown.splitlines()
-    i = next(k for k, line in enumerate(lines) if line.startswith(header_start))
-    rows = {}
-    for line in lines[i + 2:]:
-        if not line.startswith("|"):
-            break
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        rows[cells[0]] = cells[1:]
-    return rows
-
-
 def test_report_matches_the_store(bench_dir):
     with Store.open(bench_dir) as store:
         rows = store.results()

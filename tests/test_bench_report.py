@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import table_rows
 from scipy.stats import ranksums
 
 from eosma.bench.paper_tables import TABLE5, TABLE7
@@ -38,18 +39,6 @@ def bench_dir(tmp_path_factory):
                  "2", "--quiet"]) == 0
     assert main(["bench", "report", str(out)]) == 0
     return out
-
-
-def table_rows(markdown: str, header_start: str) -> dict[str, list[str]]:
-    lines = markdown.splitlines()
-    i = next(k for k, line in enumerate(lines) if line.startswith(header_start))
-    rows = {}
-    for line in lines[i + 2:]:
-        if not line.startswith("|"):
-            break
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        rows[cells[0]] = cells[1:]
-    return rows
 
 
 def test_report_files_exist(bench_dir):

@@ -1,27 +1,14 @@
 """The optimizer contract, checked for every single-objective algorithm in the registry."""
 
-import importlib
 
 import numpy as np
 import pytest
 
-from eosma.optim import algorithm_names, get_algorithm, minimize
-from eosma.optim.registry import _TABLE
+from eosma.bench.spec import importable_algorithms
+from eosma.optim import get_algorithm, minimize
 from eosma.problems import Problem
 
-
-def _available():
-    names = []
-    for name in algorithm_names(multiobjective=False):
-        try:
-            importlib.import_module(_TABLE[name][0])
-        except ModuleNotFoundError:
-            continue
-        names.append(name)
-    return names
-
-
-ALGORITHMS = _available()
+ALGORITHMS = importable_algorithms(multiobjective=False)[0]
 
 
 def recording(dim=6, bound=5.0):

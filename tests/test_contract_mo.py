@@ -1,44 +1,20 @@
 """The multi-objective contract, checked for every multi-objective algorithm in the registry."""
 
-import importlib
 
 import numpy as np
 import pytest
+from helpers import zdt1
 
-from eosma.optim import algorithm_names, get_algorithm
+from eosma.bench.spec import importable_algorithms
+from eosma.optim import get_algorithm
 from eosma.optim.base import minimize_multi
 from eosma.optim.indicators import hypervolume, igd
 from eosma.optim.pareto import nondominated_mask
-from eosma.optim.registry import _TABLE
-from eosma.problems import Problem
 
-
-def _available():
-    names = []
-    for name in algorithm_names(multiobjective=True):
-        try:
-            importlib.import_module(_TABLE[name][0])
-        except ModuleNotFoundError:
-            continue
-        names.append(name)
-    return names
-
-
-ALGORITHMS = _available()
+ALGORITHMS = importable_algorithms(multiobjective=True)[0]
 # every algorithm with its defaults, and the code variants that reproduce published code
 VARIANTS = [(name, {}) for name in ALGORITHMS] + [
     (name, {"code_variant": 1.0}) for name in ("MOSMA", "MOALO") if name in ALGORITHMS]
-
-
-def zdt1(n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        return np.column_stack([X[:, 0], g * (1 - np.sqrt(X[:, 0] / g))])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
 
 
 @pytest.mark.parametrize("name", ALGORITHMS)

@@ -2,6 +2,7 @@ import json
 
 import numpy as np
 import pytest
+from helpers import zdt1
 
 from eosma.cli import main
 from eosma.ik.pareto import PAPER_POSES, pareto_ik
@@ -11,7 +12,6 @@ from eosma.optim._random import stream_state
 from eosma.optim.base import minimize_multi
 from eosma.optim.indicators import hypervolume, igd, knee_point
 from eosma.optim.pareto import archive_update, congestion, nondominated_mask
-from eosma.problems import Problem
 
 
 def brute_nondominated(F):
@@ -69,17 +69,6 @@ def test_hypervolume_and_igd_of_known_fronts():
 def test_knee_of_a_bent_front():
     F = np.array([[0.0, 1.0], [0.5, 0.45], [0.1, 0.1], [1.0, 0.0]])
     assert knee_point(F) == 2
-
-
-def zdt1(n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        return np.column_stack([X[:, 0], g * (1 - np.sqrt(X[:, 0] / g))])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
 
 
 def test_mo_contract_bounds_budget_seed():

@@ -115,7 +115,7 @@ def canonical_algorithm(name: Any, multiobjective: bool = False) -> str:
 def importable_algorithms(multiobjective: bool) -> tuple[list[str], list[str]]:
     """(names whose module imports, notes on those skipped) of the registry's single- or
     multi-objective algorithms. A module that is missing (or fails to import) is skipped,
-    as tests/test_contract_mo.py does, with a note."""
+    with a note (the contract tests take their algorithm lists from here too)."""
     import importlib
 
     from eosma.optim import algorithm_names
