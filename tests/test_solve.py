@@ -83,10 +83,10 @@ def test_penalty_prefers_the_closer_solution(arm):
         ({"target": [0.1, np.nan, 0.3]}, "NaN"),
         ({"target": [0.1, 0.2, 0.3], "mode": "pose"}, "orientation"),
         ({"target": [0.1, 0.2, 0.3], "mode": "dance"}, "unknown mode"),
-        ({"target": [0.1, 0.2, 0.3], "method": "NOPE"}, "unknown algorithm"),
+        ({"target": [0.1, 0.2, 0.3], "method": "NOPE"}, "unknown IK method"),
         ({"target": [0.1, 0.2, 0.3], "max_failures": 0}, "max_failures"),
         ({"target": [0.1, 0.2, 0.3, 0, 0, 0], "penalty": 1e-3, "method": "EOSMA"}, "q_ref"),
-        ({"target": [0.1, 0.2, 0.3], "max_iter": 5}, "max_iter apply"),
+        ({"target": [0.1, 0.2, 0.3], "max_iter": 5}, "not a keyword of EOSMA-LM"),
         ({"target": [0.1, 0.2, 0.3, 0, 0, 0], "metric": "euler"}, "geodesic"),
         ({"target": np.diag([1.0, 1.0, -1.0, 1.0])}, "not a rotation"),
         ({"target": [0.1, 0.2, 0.3], "robot": "nope"}, "unknown robot"),
@@ -111,7 +111,8 @@ def test_hybrid_reaches_machine_precision_inside_limits(robot):
 
 def test_hybrid_unreachable_pose_fails_with_reason():
     res = solve_ik("panda", [2.0, 0.0, 0.5, 0, 0, 0], seed=0, max_failures=3)
-    assert not res.success and res.restarts == 2 and "reach" in res.reason
+    # the named configuration, then the three fallback starts
+    assert not res.success and res.restarts == 3 and "reach" in res.reason
 
 
 def test_hybrid_q_ref_gives_a_closer_solution():

@@ -116,7 +116,7 @@ def run_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
         "position_error": res.position_error, "orientation_error": res.orientation_error,
         "rotation_error": res.rotation_error, "q": np.asarray(res.q, dtype=float),
         "within_limits": res.within_limits, "nfev": res.nfev, "nit": res.nit,
-        "restarts": res.restarts, "time_s": res.time_s, "task_time_s": task_time,
+        "restarts": res.restarts, "time_s": res.kernel_time_s, "task_time_s": task_time,
         "run_fitness": [float(v) for v in res.run_fitness],
         "history": np.asarray(res.history, dtype=float),
     }

@@ -1,6 +1,11 @@
-"""IK: objectives built from a chain and a target, and the solver with the paper's rule."""
+"""IK: targets, the registry of IK methods, and the solvers (one target, batches, paths)."""
 
+from eosma.ik.methods import IKMethod, get_ik_method, ik_method_names
+from eosma.ik.path import straight_line
 from eosma.ik.problems import Target, as_target, ik_problem
-from eosma.ik.solve import IKResult, solve_ik
+from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
+from eosma.ik.solve import solve_ik, solve_ik_batch, solve_path
 
-__all__ = ["IKResult", "Target", "as_target", "ik_problem", "solve_ik"]
+__all__ = ["Discontinuity", "IKBatchResult", "IKMethod", "IKResult", "PathResult", "Target",
+           "as_target", "get_ik_method", "ik_method_names", "ik_problem", "solve_ik",
+           "solve_ik_batch", "solve_path", "straight_line"]

@@ -14,9 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from eosma.kinematics import Chain, euler_eq26, euler_to_matrix
+from eosma.kinematics._kernels import rotation_defect
 from eosma.problems import Problem, compiled
 
 MODES = ("position", "pose", "biobjective")
+ROTATION_TOL = 1e-5  # largest |RᵀR − I| entry accepted as a rotation
 METRICS = ("euler", "geodesic")
 
 
@@ -56,9 +58,9 @@ def as_target(target) -> Target:
     if arr.shape == (4, 4):
         _finite(arr, "target matrix")
         R = arr[:3, :3]
-        if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+        if not rotation_defect(arr) <= ROTATION_TOL:
             raise ValueError("target matrix: the upper-left 3×3 block is not a rotation")
-        if not np.allclose(arr[3], (0, 0, 0, 1)):
+        if arr[3, 0] != 0.0 or arr[3, 1] != 0.0 or arr[3, 2] != 0.0 or arr[3, 3] != 1.0:
             raise ValueError("target matrix: last row must be (0, 0, 0, 1)")
         return Target(arr[:3, 3].copy(), R.copy(), euler_eq26(R))
     arr = arr.reshape(-1)
@@ -69,6 +71,43 @@ def as_target(target) -> Target:
         return Target(arr[:3].copy(), euler_to_matrix(arr[3:]), arr[3:].copy())
     raise ValueError(f"target must have 3 numbers (x y z), 6 numbers (x y z α β γ) or be a 4×4 "
                      f"matrix; got {arr.shape[0]} numbers")
+
+
+def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
+    """Many targets as (M, 3, 4) pose rows: ``targets`` is (M, 3) positions, (M, 6) positions
+    + Eq. 26 angles or (M, 4, 4) matrices. Returns the rows, whether they carry a rotation, and
+    per row ``None`` or why it cannot be solved (NaN or inf, not a rotation); such rows are
+    NaN, so the solver skips them and still solves the others."""
+    arr = np.asarray(targets)
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(f"targets must be real numbers, got dtype {arr.dtype}")
+    arr = arr.astype(np.float64, copy=False)
+    if arr.ndim == 3 and arr.shape[1:] == (4, 4):
+        rows = np.ascontiguousarray(arr[:, :3, :])
+        has_rotation = True
+    elif arr.ndim == 2 and arr.shape[1] in (3, 6):
+        rows = np.zeros((arr.shape[0], 3, 4))
+        rows[:, :, 3] = arr[:, :3]
+        has_rotation = arr.shape[1] == 6
+        rows[:, :, :3] = euler_to_matrix(arr[:, 3:]) if has_rotation else np.eye(3)
+    else:
+        raise ValueError(f"targets must be (M, 3) positions, (M, 6) poses (x y z α β γ) or "
+                         f"(M, 4, 4) matrices; got shape {arr.shape}")
+    if rows.shape[0] == 0:
+        raise ValueError("targets is empty")
+    finite = np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
+    reasons: list[str | None] = [None] * rows.shape[0]
+    for i in np.flatnonzero(~finite):
+        reasons[i] = "the target contains NaN or inf"
+    if arr.ndim == 3:
+        for i in np.flatnonzero(finite):
+            if not rotation_defect(rows[i]) <= ROTATION_TOL:
+                reasons[i] = "the target's upper-left 3×3 block is not a rotation"
+            elif not np.array_equal(arr[i, 3], (0.0, 0.0, 0.0, 1.0)):
+                reasons[i] = "the target's last row is not (0, 0, 0, 1)"
+    bad = [i for i, r in enumerate(reasons) if r is not None]
+    rows[bad] = np.nan
+    return rows, has_rotation, reasons
 
 
 def ik_problem(

@@ -286,3 +286,21 @@ def fk_jacobian(frames: np.ndarray, jtypes: np.ndarray, q: np.ndarray, T: np.nda
             J[3, i] = 0.0
             J[4, i] = 0.0
             J[5, i] = 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def rotation_defect(R: np.ndarray) -> float:
+    """How far R[:3, :3] is from a rotation: max |RᵀR − I| entry, or inf if det ≤ 0 or NaN."""
+    worst = 0.0
+    for r in range(3):
+        for c in range(3):
+            s = R[0, r] * R[0, c] + R[1, r] * R[1, c] + R[2, r] * R[2, c]
+            d = abs(s - (1.0 if r == c else 0.0))
+            if not d <= worst:
+                worst = d
+    det = (R[0, 0] * (R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1])
+           - R[0, 1] * (R[1, 0] * R[2, 2] - R[1, 2] * R[2, 0])
+           + R[0, 2] * (R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0]))
+    if not det > 0.0:
+        return np.inf
+    return worst

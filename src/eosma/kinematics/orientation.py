@@ -31,17 +31,35 @@ def euler_eq26(R: np.ndarray) -> np.ndarray:
 
 
 def euler_to_matrix(angles: np.ndarray) -> np.ndarray:
-    """Rotation Rx(α)·Ry(β)·Rz(γ) of an (α, β, γ) triple: the rotation Eq. 26 decomposes.
+    """Rotation Rx(α)·Ry(β)·Rz(γ) of an (α, β, γ) triple, or (…, 3, 3) of (…, 3) triples: the
+    rotation Eq. 26 decomposes.
 
     For triples inside (−π/2, π/2)³ that come from Eq. 26, this is the rotation with
     a_z > 0 and n_x > 0 that gives the same triple; Eq. 26 cannot tell the others apart.
     """
-    a, b, g = (float(v) for v in np.asarray(angles, dtype=float).reshape(3))
-    ca, sa, cb, sb, cg, sg = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(g), np.sin(g)
-    Rx = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
-    Ry = np.array([[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]])
-    Rz = np.array([[cg, -sg, 0], [sg, cg, 0], [0, 0, 1]])
-    return Rx @ Ry @ Rz
+    ang = np.asarray(angles, dtype=float)
+    if ang.shape[-1:] != (3,):
+        raise ValueError(f"expected (α, β, γ) triples, got shape {ang.shape}")
+    if ang.ndim == 1:  # one triple: the product itself (the paper methods' targets, unchanged)
+        ca, sa, cb, sb, cg, sg = (np.cos(ang[0]), np.sin(ang[0]), np.cos(ang[1]),
+                                  np.sin(ang[1]), np.cos(ang[2]), np.sin(ang[2]))
+        Rx = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
+        Ry = np.array([[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]])
+        Rz = np.array([[cg, -sg, 0], [sg, cg, 0], [0, 0, 1]])
+        return Rx @ Ry @ Rz
+    ca, cb, cg = np.cos(ang[..., 0]), np.cos(ang[..., 1]), np.cos(ang[..., 2])
+    sa, sb, sg = np.sin(ang[..., 0]), np.sin(ang[..., 1]), np.sin(ang[..., 2])
+    R = np.empty((*ang.shape[:-1], 3, 3))
+    R[..., 0, 0] = cb * cg
+    R[..., 0, 1] = -cb * sg
+    R[..., 0, 2] = sb
+    R[..., 1, 0] = ca * sg + sa * sb * cg
+    R[..., 1, 1] = ca * cg - sa * sb * sg
+    R[..., 1, 2] = -sa * cb
+    R[..., 2, 0] = sa * sg - ca * sb * cg
+    R[..., 2, 1] = sa * cg + ca * sb * sg
+    R[..., 2, 2] = ca * cb
+    return R
 
 
 def rotation_error(R: np.ndarray, R_target: np.ndarray) -> float:

@@ -1,0 +1,349 @@
+"""EOSMA-LM, eosma's default IK method (not the paper's): seed-first projected
+Levenberg–Marquardt with random restarts and an EOSMA global fallback, in one compiled call.
+
+Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, then the
+robot's named configurations, then ``max_failures`` fallbacks: ``RANDOM_STARTS`` uniform random
+starts, the rest short EOSMA runs (N = 20, 30 iterations, scenario 2 operators) whose best point
+starts the refinement. Each attempt is at most ``LM_STEPS`` damped least-squares steps; the first
+that reaches ``tol`` (1e-9 m and 1e-9 rad) ends the search, and with ``q_ref`` the answer then
+walks in the null space towards ``q_ref``.
+
+Why this order and budget (measured on 1000 random reachable poses per robot, seed-free
+attempts only, one thread, kernel time per target; ``benchmarks/bench_gradient_ik.py``):
+
+======================  ===================  ===================  ====================
+fallbacks, LM steps      Panda med / p95 µs   iiwa14 med / p95 µs  paper7dof med / p95
+======================  ===================  ===================  ====================
+50 random, 100 steps     13.5 / 290           15.6 / 196           16.8 / 525
+0 random + 50 EOSMA      13.8 / 650           238 / 537            17.2 / 894
+50 random, 30 steps      13.6 / 132           15.5 / 95            17.5 / 232
+50 random, 15 steps      13.9 / 155           19.4 / 84            22.5 / 188 (99.9 %)
+======================  ===================  ===================  ====================
+
+All reached 1e-9 on 100 % of poses except where marked. An EOSMA start costs about 20 random
+starts and converged no more often, so random starts come first and EOSMA is the last resort
+(targets near the limits or out of reach); 30 steps keep the tail short without losing
+slow convergers.
+"""
+
+from __future__ import annotations
+
+import secrets
+import time
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from eosma.ik import _solver
+from eosma.ik.problems import ROTATION_TOL, as_pose_rows, as_target
+from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
+from eosma.kinematics import Chain
+from eosma.kinematics._kernels import rotation_defect
+
+NAME = "EOSMA-LM"
+TOL = 1e-9  # m and rad
+LOCAL_STARTS = 8  # with x0 or q_ref: starts in boxes of 0.05·2^k rad around it
+RANDOM_STARTS = 50
+GLOBAL_STARTS = 20
+MAX_FAILURES = LOCAL_STARTS + RANDOM_STARTS + GLOBAL_STARTS
+LM_STEPS = 30  # per start
+LONG_LM_STEPS = 300  # after an EOSMA start
+GLOBAL_POP, GLOBAL_ITERS = 20, 30
+NULL_GAIN = 0.1
+BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
+
+_FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
+               _solver.FROM_NAMED: "named", _solver.FROM_LOCAL: "local",
+               _solver.FROM_RANDOM: "random", _solver.FROM_GLOBAL: "global"}
+_NO_HISTORY = np.zeros(0)
+_MASK64 = (1 << 64) - 1
+
+
+def root_words(seed) -> tuple[np.ndarray, int | None]:
+    """The four 64-bit root words of ``seed`` (an int ≥ 0, a SeedSequence, a Generator or
+    None for fresh entropy) and the int to report (the drawn one when ``seed`` is None)."""
+    if seed is None:
+        seed = secrets.randbits(64)
+    if isinstance(seed, np.random.SeedSequence):
+        return seed.generate_state(4, np.uint64), None
+    if isinstance(seed, np.random.Generator):
+        return seed.integers(0, _MASK64, size=4, dtype=np.uint64, endpoint=True), None
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise TypeError(f"seed must be a non-negative integer, a SeedSequence or a Generator, "
+                        f"got {seed!r}")
+    value = int(seed)
+    if value < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {value}")
+    words = [0, 0, 0, 0]
+    k = 0
+    while True:  # fold the integer's 64-bit words into four
+        words[k % 4] ^= (value >> (64 * k)) & _MASK64
+        k += 1
+        if value >> (64 * k) == 0:
+            break
+    return np.array(words, dtype=np.uint64), value
+
+
+@lru_cache(maxsize=64)
+def _named(chain: Chain) -> np.ndarray:
+    values = list(chain.named_configurations.values())
+    if not values:
+        return np.zeros((0, chain.dof))
+    return np.ascontiguousarray(np.clip(np.array(values, dtype=float), chain.lower, chain.upper))
+
+
+def joint_rows(chain: Chain, q, name: str, count: int | None = None) -> np.ndarray:
+    """``q`` as (1, n) (one joint vector) or, for a batch of ``count``, (count, n); an empty
+    (0, n) for None. A clear ValueError for anything else, NaN and inf included."""
+    n = chain.dof
+    if q is None:
+        return np.zeros((0, n))
+    arr = np.asarray(q)
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be real numbers, got dtype {arr.dtype}")
+    arr = np.array(arr, dtype=np.float64, order="C", ndmin=1)
+    shapes = f"({n},)" if count is None else f"({n},) or ({count}, {n})"
+    if arr.shape == (n,):
+        arr = arr.reshape(1, n)
+    elif count is None or arr.shape != (count, n):
+        raise ValueError(f"{name} must have shape {shapes} for {chain.name}, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} contains NaN or inf")
+    return arr
+
+
+def _check(tol, max_failures, null_gain) -> tuple[float, int, float]:
+    tol = TOL if tol is None else tol
+    if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer) \
+            or not (np.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol must be a positive number, got {tol!r}")
+    max_failures = MAX_FAILURES if max_failures is None else max_failures
+    if isinstance(max_failures, bool) or not isinstance(max_failures, int | np.integer) \
+            or not 1 <= max_failures <= 10**6:
+        raise ValueError(f"max_failures must be an integer in [1, 1000000], got "
+                         f"{max_failures!r}")
+    if isinstance(null_gain, bool) or not isinstance(null_gain, int | float | np.floating) \
+            or not 0 <= null_gain <= 1:
+        raise ValueError(f"null_gain must be a number in [0, 1], got {null_gain!r}")
+    return float(tol), int(max_failures), float(null_gain)
+
+
+def _mode(mode: str | None, has_rotation: bool) -> bool:
+    """use_rot for ``mode`` (default: pose when the targets carry a rotation)."""
+    if mode is None:
+        return has_rotation
+    if mode not in ("position", "pose"):
+        raise ValueError(f"unknown mode {mode!r}; choose 'position' or 'pose'")
+    if mode == "pose" and not has_rotation:
+        raise ValueError("mode 'pose' needs an orientation: give 6 numbers or a 4×4 matrix")
+    return mode == "pose"
+
+
+@lru_cache(maxsize=64)
+def _budget(max_failures: int) -> np.ndarray:
+    """The kernel's budget record: ``max_failures`` fallback starts, local ones first (used
+    only with x0 or q_ref), then random ones, then EOSMA ones."""
+    local = min(LOCAL_STARTS, max_failures)
+    random = min(RANDOM_STARTS, max_failures - local)
+    budget = np.zeros(_solver.N_BUDGET, dtype=np.int64)
+    budget[_solver.B_LOCAL] = local
+    budget[_solver.B_RANDOM] = random
+    budget[_solver.B_GLOBAL] = max_failures - local - random
+    budget[_solver.B_POP] = GLOBAL_POP
+    budget[_solver.B_ITERS] = GLOBAL_ITERS
+    budget[_solver.B_STEPS] = LM_STEPS
+    budget[_solver.B_LONG_STEPS] = LONG_LM_STEPS
+    budget.setflags(write=False)
+    return budget
+
+
+def settings(tol: float, max_failures: int, null_gain: float, use_rot: bool) -> dict[str, Any]:
+    """Everything EOSMA-LM runs with."""
+    budget = _budget(max_failures)
+    return {"method": NAME, "mode": "pose" if use_rot else "position", "tol": tol,
+            "max_failures": max_failures, "local_starts": int(budget[_solver.B_LOCAL]),
+            "random_starts": int(budget[_solver.B_RANDOM]),
+            "global_starts": int(budget[_solver.B_GLOBAL]), "lm_steps": LM_STEPS,
+            "long_lm_steps": LONG_LM_STEPS, "global_pop_size": GLOBAL_POP,
+            "global_max_iter": GLOBAL_ITERS, "null_gain": null_gain, "metric": "geodesic"}
+
+
+def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, parallel=False,
+         first=0):
+    m = rows.shape[0]
+    Q = np.empty((m, chain.dof))
+    S = np.empty((m, _solver.N_STATS))
+    kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
+    kernel(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol, X0,
+           Q_ref, _named(chain), null_gain, root, first, _budget(max_failures), Q, S)
+    return Q, S
+
+
+def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: float,
+            use_rot: bool, bad: str | None = None) -> str:
+    status = int(stats[_solver.STATUS])
+    if bad is not None:
+        return bad
+    if status in _FOUND_FROM:
+        what = "position and rotation errors" if use_rot else "position error"
+        return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
+    pos, ang = stats[_solver.POS], stats[_solver.ROT]
+    errors = f"errors {pos:.3g} m, {ang:.3g} rad" if use_rot else f"position error {pos:.3g} m"
+    reason = f"{errors} not within {tol:g} after {int(stats[_solver.ATTEMPTS])} attempts"
+    distance = float(np.linalg.norm(target_position - chain.frames[0, :, 3]))
+    if distance > chain.reach:
+        reason += (f"; the target is {distance:.3f} m from the base, beyond the arm's reach of "
+                   f"at most {chain.reach:.3f} m")
+    return reason
+
+
+def _pose_row(target) -> tuple[np.ndarray, bool]:
+    """One target as a (1, 3, 4) pose row and whether it carries a rotation (the checks of
+    :func:`~eosma.ik.problems.as_target`, without building a Target)."""
+    arr = np.asarray(target)
+    if arr.shape == (4, 4) and arr.dtype == np.float64:
+        if not np.isfinite(arr).all():
+            raise ValueError("target matrix contains NaN or inf")
+        if not rotation_defect(arr) <= ROTATION_TOL:
+            raise ValueError("target matrix: the upper-left 3×3 block is not a rotation")
+        if arr[3, 0] != 0.0 or arr[3, 1] != 0.0 or arr[3, 2] != 0.0 or arr[3, 3] != 1.0:
+            raise ValueError("target matrix: last row must be (0, 0, 0, 1)")
+        return arr[None, :3, :].copy(), True
+    tgt = as_target(target)
+    rows = np.empty((1, 3, 4))
+    rows[0, :, 3] = tgt.position
+    rows[0, :, :3] = tgt.rotation if tgt.has_orientation else np.eye(3)
+    return rows, tgt.has_orientation
+
+
+def _success(stats: np.ndarray, tol: float, use_rot: bool) -> np.ndarray:
+    pos = stats[..., _solver.POS]
+    ok = pos <= tol
+    return ok & (stats[..., _solver.ROT] <= tol) if use_rot else ok
+
+
+def solve(chain: Chain, target, *, mode: str | None = None, seed=None,
+          max_failures: int | None = None, tol: float | None = None, x0=None, q_ref=None,
+          null_gain: float = NULL_GAIN, metric: str | None = None) -> IKResult:
+    """EOSMA-LM on one target (see the module text); ``time_s`` is filled by the caller."""
+    if metric not in (None, "geodesic"):
+        raise ValueError(f"{NAME} refines the geodesic rotation error; use method='EOSMA' for "
+                         "the paper's Euler metric")
+    tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
+    rows, has_rotation = _pose_row(target)
+    use_rot = _mode(mode, has_rotation)
+    X0 = joint_rows(chain, x0, "x0")
+    Q_ref = joint_rows(chain, q_ref, "q_ref")
+    root, seed_value = root_words(seed)
+    t0 = time.perf_counter()
+    Q, S = _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures)
+    kernel_time = time.perf_counter() - t0
+    q, stats = Q[0], S[0]
+    success = bool(_success(stats, tol, use_rot))
+    pos, ang = float(stats[_solver.POS]), float(stats[_solver.ROT])
+    attempts = int(stats[_solver.ATTEMPTS])
+    return IKResult(
+        q=q, success=success, reason=_reason(chain, stats, rows[0, :, 3], tol, use_rot),
+        position_error=pos,
+        orientation_error=float(stats[_solver.EQ30]) if use_rot else None,
+        rotation_error=ang if has_rotation else None,
+        fitness=0.5 * pos + 0.5 * ang if use_rot else pos, nfev=int(stats[_solver.NFEV]),
+        nit=int(stats[_solver.NFEV]), restarts=max(attempts - 1, 0), time_s=kernel_time,
+        method=NAME, mode="pose" if use_rot else "position", seed=seed_value,
+        within_limits=bool(stats[_solver.WITHIN]),
+        history=_NO_HISTORY, kernel_time_s=kernel_time,
+        settings=settings(tol, max_failures, null_gain, use_rot),
+        found_from=_FOUND_FROM.get(int(stats[_solver.STATUS]), ""),
+    )
+
+
+def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0=None,
+                q_ref=None, tol: float | None = None, max_failures: int | None = None,
+                null_gain: float = NULL_GAIN, on_progress=None) -> IKBatchResult:
+    """EOSMA-LM on every row of ``targets``, in parallel over targets (numba threads).
+
+    Target i draws from its own streams, derived from ``seed`` and i alone, so its answer does
+    not depend on the batch size, the order or the thread count. ``on_progress(done, total)``
+    is called after each chunk of ``BATCH_CHUNK`` targets.
+    """
+    t0 = time.perf_counter()
+    tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
+    rows, has_rotation, bad = as_pose_rows(targets)
+    use_rot = _mode(mode, has_rotation)
+    m = rows.shape[0]
+    X0 = joint_rows(chain, x0, "x0", m)
+    Q_ref = joint_rows(chain, q_ref, "q_ref", m)
+    root, seed_value = root_words(seed)
+    Q = np.empty((m, chain.dof))
+    S = np.empty((m, _solver.N_STATS))
+    for start in range(0, m, BATCH_CHUNK):
+        stop = min(start + BATCH_CHUNK, m)
+        part = slice(start, stop)
+        Q[part], S[part] = _run(chain, rows[part], use_rot, tol, _part(X0, part),
+                                _part(Q_ref, part), null_gain, root, max_failures,
+                                parallel=stop - start > 1, first=start)
+        if on_progress is not None:
+            on_progress(stop, m)
+    success = _success(S, tol, use_rot)
+    success[[i for i, r in enumerate(bad) if r is not None]] = False
+    status = S[:, _solver.STATUS].astype(int)
+    return IKBatchResult(
+        q=Q, success=success,
+        reason=[_reason(chain, S[i], rows[i, :, 3], tol, use_rot, bad[i]) for i in range(m)],
+        position_error=S[:, _solver.POS].copy(),
+        rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(m, np.nan),
+        nfev=S[:, _solver.NFEV].astype(np.int64), attempts=S[:, _solver.ATTEMPTS].astype(
+            np.int64), found_from=[_FOUND_FROM.get(s, "") for s in status],
+        time_s=time.perf_counter() - t0, mode="pose" if use_rot else "position",
+        seed=seed_value, settings=settings(tol, max_failures, null_gain, use_rot),
+    )
+
+
+def _part(rows: np.ndarray, part: slice) -> np.ndarray:
+    return rows[part] if rows.shape[0] > 1 else rows
+
+
+def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float | None = None,
+               max_step: float | None = None, seed=None, max_failures: int | None = None,
+               null_gain: float = NULL_GAIN) -> PathResult:
+    """EOSMA-LM along ``poses`` in order: pose k is refined from the answer to pose k − 1
+    (pose 0 from ``q0``), so the branch of ``q0`` is followed. A pose that only a fallback
+    start reaches, a pose not reached, and a joint step over ``max_step`` (rad, largest joint
+    change) are each reported as a :class:`Discontinuity`."""
+    t0 = time.perf_counter()
+    tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
+    if max_step is not None and not (isinstance(max_step, int | float) and max_step > 0
+                                     and np.isfinite(max_step)):
+        raise ValueError(f"max_step must be a positive number of radians, got {max_step!r}")
+    rows, has_rotation, bad = as_pose_rows(poses)
+    use_rot = _mode(mode, has_rotation)
+    start = joint_rows(chain, q0, "q0")[0]
+    root, seed_value = root_words(seed)
+    k = rows.shape[0]
+    Q = np.empty((k, chain.dof))
+    S = np.empty((k, _solver.N_STATS))
+    _solver.track(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol,
+                  start, _named(chain), null_gain, root, _budget(max_failures), Q, S)
+    success = _success(S, tol, use_rot)
+    steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
+    breaks = []
+    for i in range(k):
+        status = int(S[i, _solver.STATUS])
+        if bad[i] is not None or not success[i]:
+            success[i] = False
+            breaks.append(Discontinuity(i, "not reached: " + _reason(
+                chain, S[i], rows[i, :, 3], tol, use_rot, bad[i])))
+        elif status != _solver.FROM_Q_REF:
+            breaks.append(Discontinuity(i, f"reached only from a {_FOUND_FROM[status]} start, "
+                                           f"off the branch of the previous pose"))
+        elif max_step is not None and steps[i] > max_step:
+            breaks.append(Discontinuity(i, f"joint step {steps[i]:.3g} rad is over max_step "
+                                           f"{max_step:g}"))
+    return PathResult(
+        q=Q, success=success, position_error=S[:, _solver.POS].copy(),
+        rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(k, np.nan),
+        steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0,
+        mode="pose" if use_rot else "position", seed=seed_value,
+        settings={**settings(tol, max_failures, null_gain, use_rot), "max_step": max_step},
+    )

@@ -1,0 +1,94 @@
+"""The registry of IK methods: each is found by name, declares the keywords it takes, and
+returns an :class:`~eosma.ik.result.IKResult` whose ``settings`` say what it ran with.
+
+* ``EOSMA-LM`` (the default, eosma's own): :mod:`eosma.ik.hybrid`.
+* every single-objective algorithm of :mod:`eosma.optim.registry` (``EOSMA``, ``DE``, …) run
+  by the paper's rule: :mod:`eosma.ik.paper_rule`.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache, partial
+
+from eosma.ik import hybrid, paper_rule
+from eosma.ik.result import IKResult
+from eosma.kinematics import Chain
+from eosma.optim import algorithm_names, get_algorithm
+
+DEFAULT = hybrid.NAME
+
+
+def _keywords(func: Callable) -> tuple[str, ...]:
+    return tuple(name for name, p in inspect.signature(func).parameters.items()
+                 if p.kind is inspect.Parameter.KEYWORD_ONLY)
+
+
+@dataclass(frozen=True)
+class IKMethod:
+    """An IK method: ``solve(chain, target, **keywords) -> IKResult``."""
+
+    name: str
+    summary: str
+    solve: Callable[..., IKResult]
+    keywords: tuple[str, ...]
+    takes_algorithm_params: bool = False
+    batch: Callable | None = None  # solve_batch(chain, targets, **keywords), where offered
+    path: Callable | None = None  # solve_path(chain, poses, q0=…, **keywords), where offered
+
+    def check_keywords(self, given: dict) -> None:
+        """A ValueError naming what ``self`` takes when ``given`` has anything else."""
+        unknown = sorted(k for k, v in given.items() if k not in self.keywords
+                         and v is not None and not self.takes_algorithm_params)
+        if unknown:
+            raise ValueError(f"{', '.join(unknown)}: not a keyword of {self.name}; it takes "
+                             f"{', '.join(self.keywords)}")
+
+
+HYBRID = IKMethod(
+    name=hybrid.NAME, summary="seed-first projected LM, random restarts, EOSMA fallback "
+                              "(eosma's own; to 1e-9 m / 1e-9 rad)",
+    solve=hybrid.solve, keywords=_keywords(hybrid.solve), batch=hybrid.solve_batch,
+    path=hybrid.solve_path)
+
+
+@cache
+def _paper_method(algorithm: str) -> IKMethod:
+    spec = get_algorithm(algorithm)
+    params = tuple(spec.params)
+    return IKMethod(name=spec.name, summary=f"{spec.name} by the paper's rule ({spec.citation})",
+                    solve=partial(paper_rule.solve, algorithm=spec.name),
+                    keywords=_keywords(paper_rule.solve) + params,
+                    takes_algorithm_params=True)
+
+
+def get_ik_method(name: str) -> IKMethod:
+    """An IK method by name (case-insensitive): ``EOSMA-LM`` or any single-objective algorithm
+    of the optimizer registry."""
+    if not isinstance(name, str):
+        raise TypeError(f"method must be a name, got {type(name).__name__}")
+    key = name.upper()
+    if key == DEFAULT:
+        return HYBRID
+    if key in {n.upper() for n in algorithm_names(multiobjective=True)}:
+        raise ValueError(f"{name} is multi-objective; use eosma.ik.pareto.pareto_ik")
+    canonical = {n.upper(): n for n in algorithm_names(multiobjective=False)}.get(key)
+    if canonical is None:
+        raise ValueError(f"unknown IK method {name!r}; methods: {', '.join(ik_method_names())}")
+    return _paper_method(canonical)
+
+
+def ik_method_names() -> list[str]:
+    """``EOSMA-LM`` first, then the single-objective algorithms of the registry."""
+    return [DEFAULT, *algorithm_names(multiobjective=False)]
+
+
+def solve_with(method: IKMethod, chain: Chain, target, **keywords) -> IKResult:
+    """``method.solve`` after checking the keywords (None-valued ones it does not take are
+    dropped, so callers can pass one set of settings to every method)."""
+    if keywords:
+        method.check_keywords(keywords)
+        keywords = {k: v for k, v in keywords.items() if v is not None or k in method.keywords}
+    return method.solve(chain, target, **keywords)

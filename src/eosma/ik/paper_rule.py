@@ -1,0 +1,128 @@
+"""The paper's way of solving IK with a metaheuristic: scenario 1 / 2 settings (Table 3) and
+its success rule with restarts (fitness below 1e-6; otherwise solve again with a fresh seed
+stream until ``max_failures`` runs have failed)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from eosma.ik.problems import as_target, ik_problem
+from eosma.ik.result import IKResult
+from eosma.kinematics import Chain, euler_eq26, rotation_error
+from eosma.optim import OptimizeResult, get_algorithm, minimize
+
+SUCCESS_THRESHOLD = 1e-6
+MAX_FAILURES = 10
+# Table 3: scenario 1 (position) N = 50, max_t = 500; scenario 2 (pose) N = 100, max_t = 1000
+SCENARIOS: dict[str, dict[str, Any]] = {
+    "position": {"preset": "scenario1", "pop_size": 50, "max_iter": 500},
+    "pose": {"preset": "scenario2", "pop_size": 100, "max_iter": 1000},
+}
+
+
+def seed_sequence(seed) -> tuple[np.random.SeedSequence, int | None]:
+    """The root SeedSequence of a solve and the int to report (the drawn entropy for None)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return seed, None
+    if seed is None:
+        ss = np.random.SeedSequence()
+        return ss, int(ss.entropy)
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    return np.random.SeedSequence(int(seed)), int(seed)
+
+
+def resolve(algorithm: str, mode: str, *, preset: str | None = None,
+            pop_size: int | None = None, max_iter: int | None = None,
+            **params: float) -> dict[str, Any]:
+    """Every setting a run of ``algorithm`` uses in ``mode``: the scenario preset the algorithm
+    has (if any), then the explicit population, iterations and parameters; Table 3's budget
+    fills what is still unset."""
+    spec = get_algorithm(algorithm)
+    scenario = SCENARIOS[mode]
+    if preset is None and scenario["preset"] in spec.presets:
+        preset = scenario["preset"]
+    overrides = {"pop_size": pop_size, "max_iter": max_iter, **params}
+    if preset is None:
+        overrides["pop_size"] = pop_size or scenario["pop_size"]
+        overrides["max_iter"] = max_iter or scenario["max_iter"]
+    return {"preset": preset, **spec.resolve(preset, overrides)}
+
+
+def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed=None,
+          max_failures: int | None = None, success_threshold: float | None = None,
+          metric: str | None = None, w1: float = 0.5, w2: float = 0.5, penalty: float = 0.0,
+          q_ref=None, preset: str | None = None, pop_size: int | None = None,
+          max_iter: int | None = None, max_nfev: int | None = None,
+          target_fitness: float | None = None, x0=None, **params: float) -> IKResult:
+    """``algorithm`` run by the paper's rule (see the module text); the best run is returned,
+    with ``success=False`` and a reason when none met the rule."""
+    tgt = as_target(target)
+    if mode is None:
+        mode = "pose" if tgt.has_orientation else "position"
+    if mode not in SCENARIOS:
+        raise ValueError(f"unknown mode {mode!r}; choose 'position' or 'pose'")
+    max_failures = MAX_FAILURES if max_failures is None else max_failures
+    if isinstance(max_failures, bool) or not isinstance(max_failures, int) or max_failures < 1:
+        raise ValueError(f"max_failures must be an integer ≥ 1, got {max_failures!r}")
+    if success_threshold is None:
+        success_threshold = SUCCESS_THRESHOLD
+    if not np.isfinite(success_threshold) or success_threshold <= 0:
+        raise ValueError("success_threshold must be a positive number")
+    metric = metric or "geodesic"  # the paper's Eq. 26/30 metric only when asked for
+    spec = get_algorithm(algorithm)
+    resolved = resolve(spec.name, mode, preset=preset, pop_size=pop_size, max_iter=max_iter,
+                       **params)
+    preset = resolved.pop("preset")
+    settings = ({"pop_size": pop_size, "max_iter": max_iter, **params} if preset is not None
+                else {**params, "pop_size": resolved["pop_size"],
+                      "max_iter": resolved["max_iter"]})
+    problem = ik_problem(chain, tgt, mode=mode, metric=metric, w1=w1, w2=w2, penalty=penalty,
+                         q_ref=q_ref)
+    root, seed_value = seed_sequence(seed)
+
+    best: OptimizeResult | None = None
+    run_fitness: list[float] = []
+    nfev = 0
+    elapsed = 0.0  # summed run times: numba's one-off kernel load is not a solve
+    while True:
+        (child,) = root.spawn(1)
+        res = minimize(problem, spec.name, seed=np.random.default_rng(child), preset=preset,
+                       max_nfev=max_nfev, target_fitness=target_fitness, x0=x0, **settings)
+        nfev += res.nfev
+        elapsed += res.time_s
+        run_fitness.append(res.fun)
+        if best is None or res.fun < best.fun:
+            best = res
+        if res.fun < success_threshold or len(run_fitness) >= max_failures:
+            break
+
+    T = chain.fk(best.x)
+    position_error = float(np.linalg.norm(T[:3, 3] - tgt.position))
+    orientation_error = (None if mode == "position" or tgt.euler is None
+                         else float(np.linalg.norm(euler_eq26(T) - tgt.euler)))
+    rot_err = None if tgt.rotation is None else rotation_error(T, tgt.rotation)
+    success = best.fun < success_threshold
+    if success:
+        reason = "fitness below the success threshold"
+    else:
+        reason = (f"best fitness {best.fun:.3g} is not below {success_threshold:g} after "
+                  f"{len(run_fitness)} runs")
+        distance = float(np.linalg.norm(tgt.position - chain.frames[0, :, 3]))
+        if distance > chain.reach:
+            reason += (f"; the target is {distance:.3f} m from the base, beyond the arm's reach "
+                       f"of at most {chain.reach:.3f} m")
+    return IKResult(
+        q=best.x, success=success, reason=reason, position_error=position_error,
+        orientation_error=orientation_error, rotation_error=rot_err, fitness=best.fun,
+        nfev=nfev, nit=best.nit, restarts=len(run_fitness) - 1, time_s=elapsed,
+        method=spec.name, mode=mode, seed=seed_value,
+        within_limits=chain.within_limits(best.x), history=best.history,
+        run_fitness=run_fitness, kernel_time_s=elapsed,
+        settings={"method": spec.name, "mode": mode, "preset": preset, **best.settings,
+                  "metric": metric, "w1": w1, "w2": w2, "penalty": penalty,
+                  "success_threshold": success_threshold, "max_failures": max_failures,
+                  "max_nfev": max_nfev, "target_fitness": target_fitness},
+    )

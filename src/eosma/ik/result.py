@@ -1,0 +1,129 @@
+"""Result records of the IK solvers: one target (:class:`IKResult`), a batch
+(:class:`IKBatchResult`) and a path (:class:`PathResult`). Errors in metres and radians."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+def _json_float(value: float | None) -> float | None:
+    return None if value is None or not np.isfinite(value) else float(value)
+
+
+@dataclass
+class IKResult:
+    """Outcome of :func:`eosma.solve_ik`.
+
+    ``time_s`` is the wall time of the whole call; ``kernel_time_s`` the part spent in the
+    compiled solver (for the metaheuristic methods: the summed run times). ``settings`` holds
+    every setting the method ran with.
+    """
+
+    q: np.ndarray
+    success: bool
+    reason: str
+    position_error: float
+    orientation_error: float | None  # Eq. 30 Euler error; None in position mode
+    rotation_error: float | None  # geodesic angle of R_targetᵀ·R; None without a target rotation
+    fitness: float
+    nfev: int
+    nit: int
+    restarts: int
+    time_s: float
+    method: str
+    mode: str
+    seed: int | None
+    within_limits: bool
+    history: np.ndarray = field(repr=False)
+    run_fitness: list[float] = field(default_factory=list, repr=False)
+    kernel_time_s: float = 0.0
+    settings: dict[str, Any] = field(default_factory=dict, repr=False)
+    found_from: str = ""  # EOSMA-LM: "x0", "q_ref", "named", "random", "global" or ""
+
+    def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
+        """JSON-ready fields (``q`` in ``angle_unit``; errors always in m and rad)."""
+        q = np.rad2deg(self.q) if angle_unit == "deg" else self.q
+        return {
+            "q": [float(v) for v in q], "angle_unit": angle_unit, "success": self.success,
+            "reason": self.reason, "position_error": _json_float(self.position_error),
+            "orientation_error": _json_float(self.orientation_error),
+            "rotation_error": _json_float(self.rotation_error),
+            "fitness": _json_float(self.fitness), "nfev": self.nfev, "nit": self.nit,
+            "restarts": self.restarts, "time_s": self.time_s,
+            "kernel_time_s": self.kernel_time_s, "method": self.method, "mode": self.mode,
+            "seed": self.seed, "within_limits": self.within_limits,
+            "found_from": self.found_from,
+        }
+
+
+@dataclass
+class IKBatchResult:
+    """Outcome of :func:`eosma.solve_ik_batch`: one row per target."""
+
+    q: np.ndarray  # (M, n) rad (NaN rows for bad targets)
+    success: np.ndarray  # (M,) bool
+    reason: list[str]
+    position_error: np.ndarray  # (M,) m
+    rotation_error: np.ndarray  # (M,) rad (NaN in position mode)
+    nfev: np.ndarray  # (M,) int
+    attempts: np.ndarray  # (M,) int
+    found_from: list[str]
+    time_s: float  # wall time of the whole call
+    mode: str
+    seed: int | None
+    method: str = "EOSMA-LM"
+    settings: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def __len__(self) -> int:
+        return int(self.q.shape[0])
+
+    @property
+    def solve_rate(self) -> float:
+        """Targets solved per second of wall time."""
+        return len(self) / self.time_s if self.time_s > 0 else float("inf")
+
+    def rows(self, angle_unit: str = "rad") -> list[dict[str, Any]]:
+        """One JSON-ready dict per target."""
+        q = np.rad2deg(self.q) if angle_unit == "deg" else self.q
+        return [{"index": i, "q": [_json_float(v) for v in q[i]], "angle_unit": angle_unit,
+                 "success": bool(self.success[i]), "reason": self.reason[i],
+                 "position_error": _json_float(self.position_error[i]),
+                 "rotation_error": _json_float(self.rotation_error[i]),
+                 "nfev": int(self.nfev[i]), "attempts": int(self.attempts[i]),
+                 "found_from": self.found_from[i]} for i in range(len(self))]
+
+
+@dataclass
+class Discontinuity:
+    """A place where a path leaves its branch: pose ``index`` and why."""
+
+    index: int
+    reason: str
+
+
+@dataclass
+class PathResult:
+    """Outcome of :func:`eosma.solve_path`: one row per pose, in order."""
+
+    q: np.ndarray  # (K, n) rad
+    success: np.ndarray  # (K,) bool
+    position_error: np.ndarray  # (K,) m
+    rotation_error: np.ndarray  # (K,) rad (NaN in position mode)
+    steps: np.ndarray  # (K,) largest joint change from the previous pose (pose 0: from q0), rad
+    discontinuities: list[Discontinuity]
+    time_s: float
+    mode: str
+    seed: int | None
+    settings: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    @property
+    def max_step(self) -> float:
+        """The largest joint change between consecutive poses (rad)."""
+        return float(np.nanmax(self.steps)) if self.steps.size else 0.0
+
+    @property
+    def continuous(self) -> bool:
+        return not self.discontinuities and bool(np.all(self.success))
