@@ -220,3 +220,21 @@ def test_dask_local_cluster_gives_the_same_results(spec, reference, tmp_path):
         summary = run_experiment(spec, tmp_path, scheduler=cluster.scheduler_address)
     assert summary.executor == "dask" and summary.slots == 1
     assert content(tmp_path) == reference[2]
+
+
+def test_single_objective_specs_run_the_default_ik_method(tmp_path):
+    spec = ExperimentSpec.from_dict({**SMALL, "robot": "panda", "metric": "geodesic",
+                                     "algorithms": ["EOSMA-LM", "EOSMA"]})
+    summary = run_experiment(spec, tmp_path, workers=1)
+    assert summary.done_now == N_TASKS and not summary.errors
+    with Store.open(tmp_path) as store:
+        rows = store.results()
+    hybrid = [r for r in rows if r["algorithm"] == "EOSMA-LM"]
+    paper = [r for r in rows if r["algorithm"] == "EOSMA"]
+    assert all(r["success"] and r["position_error"] <= 1e-9 for r in hybrid)
+    # each row stores the settings its method reported it ran with
+    assert {r["params"]["tol"] for r in hybrid} == {1e-9}
+    assert {(r["params"]["pop_size"], r["params"]["max_iter"]) for r in paper} == {(12, 40)}
+    euler = ExperimentSpec.from_dict({**SMALL, "metric": "euler", "algorithms": ["EOSMA-LM"]})
+    with pytest.raises(SpecError, match="geodesic"):
+        run_experiment(euler, tmp_path / "euler", workers=1)

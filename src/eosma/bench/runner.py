@@ -217,7 +217,9 @@ def _loop(pool, store: Store, session: int, todo: deque, summary: RunSummary, ba
             del inflight[fut]
             summary.slots = max(summary.slots, pool.slots)
             rows = fut.result()
-            good = [{**r, "params": params[r["algorithm"]]} for r in rows if "error" not in r]
+            # single-objective rows carry the settings their method ran with
+            good = [{"params": params.get(r["algorithm"]), **r} for r in rows
+                    if "error" not in r]
             summary.errors += [f"{r['key']}: {r['error']}" for r in rows if "error" in r]
             summary.done_now += store.add(good, session)
             summary.failures += sum(not r.get("success", True) for r in good)  # SO only

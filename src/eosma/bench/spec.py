@@ -94,15 +94,15 @@ def _check_keys(data: Mapping[str, Any], allowed: Sequence[str], where: str) -> 
 
 
 def canonical_algorithm(name: Any, multiobjective: bool = False) -> str:
-    """The registry's spelling of a single-objective (or, with ``multiobjective``, a
-    multi-objective one, eosma's MOEOSMA-LM included) algorithm name, or a
-    :class:`SpecError`."""
+    """The registry's spelling of a single-objective IK method (eosma's EOSMA-LM or an
+    algorithm of the registry) or, with ``multiobjective``, a multi-objective algorithm
+    (eosma's MOEOSMA-LM included), or a :class:`SpecError`."""
+    from eosma.ik.methods import DEFAULT
     from eosma.ik.pareto import HYBRID
     from eosma.optim import algorithm_names
 
     names = algorithm_names(multiobjective=multiobjective)
-    if multiobjective:
-        names = [*names, HYBRID]
+    names = [*names, HYBRID] if multiobjective else [DEFAULT, *names]
     if not isinstance(name, str):
         raise SpecError(f"algorithm name must be a string, got {name!r}")
     found = {n.upper(): n for n in names}.get(name.upper())
@@ -507,14 +507,24 @@ def load_spec(ref: str | Path) -> ExperimentSpec:
 
 
 def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
-    """Label → loaded :class:`~eosma.optim.base.AlgorithmSpec`, after checking that each
-    module loads, each parameter override names a parameter of its algorithm and the
-    population is large enough for it."""
+    """Label → loaded :class:`~eosma.optim.base.AlgorithmSpec` (or, for EOSMA-LM, its
+    :class:`~eosma.ik.methods.IKMethod`), after checking that each module loads, each
+    parameter override names a parameter of its algorithm and the population is large
+    enough for it."""
+    from eosma.ik.methods import DEFAULT, get_ik_method
     from eosma.ik.pareto import HYBRID, HYBRID_BASE
     from eosma.optim import get_algorithm
 
     loaded = {}
     for entry in spec.algorithms:
+        if not spec.multiobjective and entry.method.upper() == DEFAULT:
+            if entry.params:
+                raise SpecError(f"{entry.label}: {DEFAULT} takes no parameter overrides")
+            if spec.metric != "geodesic":
+                raise SpecError(f"{entry.label}: {DEFAULT} refines the geodesic rotation "
+                                f"error; give the spec metric = \"geodesic\"")
+            loaded[entry.label] = get_ik_method(DEFAULT)
+            continue
         hybrid = spec.multiobjective and entry.method.upper() == HYBRID
         try:
             algo = get_algorithm(HYBRID_BASE if hybrid else entry.method)
@@ -533,20 +543,14 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
 
 
 def resolved_params(spec: ExperimentSpec) -> dict[str, dict[str, Any]]:
-    """Label → every setting its runs use: the preset ``solve_ik`` picks for the mode (if the
-    algorithm has one), then the spec's population, iterations and parameter overrides."""
-    from eosma.ik.solve import SCENARIOS
-
-    out = {}
+    """Label → every setting its runs use, for a multi-objective spec (pareto_ik: no preset,
+    the spec's budget and archive). Single-objective rows carry the settings their IK method
+    reports it ran with (``IKResult.settings``), so nothing is derived here for them."""
+    out: dict[str, dict[str, Any]] = {}
+    if not spec.multiobjective:
+        return out
     for entry, algo in zip(spec.algorithms, resolve_algorithms(spec).values(), strict=True):
-        if spec.multiobjective:  # pareto_ik: no preset, the spec's budget and archive
-            settings = algo.resolve(None, {"pop_size": spec.pop_size,
-                                           "max_iter": spec.max_iter, **entry.params})
-            out[entry.label] = {"preset": None, **settings, "archive_size": spec.archive_size}
-            continue
-        preset = SCENARIOS[spec.mode]["preset"]
-        preset = preset if preset in algo.presets else None
-        settings = algo.resolve(preset, {"pop_size": spec.pop_size, "max_iter": spec.max_iter,
-                                         **entry.params})
-        out[entry.label] = {"preset": preset, **settings}
+        settings = algo.resolve(None, {"pop_size": spec.pop_size, "max_iter": spec.max_iter,
+                                       **entry.params})
+        out[entry.label] = {"preset": None, **settings, "archive_size": spec.archive_size}
     return out

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from eosma.bench.seeds import int_seed, task_seed, task_spawn_key
+from eosma.ik.methods import get_ik_method
 
 MULTIOBJECTIVE = "biobjective"
 
@@ -76,8 +77,17 @@ def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
         return
     target = pose[:3, 3] if settings.mode == "position" else pose
     for method in methods:
-        solve_ik(chain, target, mode=settings.mode, method=method, seed=0, max_failures=1,
-                 pop_size=settings.pop_size, max_iter=1, metric=settings.metric)
+        ik = get_ik_method(method)
+        call = ik.study_call({**_spec_settings(settings, 0), "max_failures": 1, "max_iter": 1},
+                             {})
+        solve_ik(chain, target, method=method, **call)
+
+
+def _spec_settings(settings: SolveSettings, seed) -> dict[str, Any]:
+    """What a single-objective spec sets for every task (each method takes its share)."""
+    return {"mode": settings.mode, "seed": seed, "max_failures": settings.max_failures,
+            "success_threshold": settings.success_threshold, "metric": settings.metric,
+            "pop_size": settings.pop_size, "max_iter": settings.max_iter}
 
 
 def init_worker(settings: SolveSettings, methods: tuple[str, ...]) -> None:
@@ -101,15 +111,14 @@ def run_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
     from eosma.ik import solve_ik
 
     seed = task_seed(settings.seed, task.label, task.target_index, task.run)
+    call = get_ik_method(task.method).study_call(_spec_settings(settings, seed),
+                                                 dict(task.params))
     t0 = time.perf_counter()
-    res = solve_ik(_chain(settings.robot), task.target, mode=settings.mode, method=task.method,
-                   seed=seed, max_failures=settings.max_failures,
-                   success_threshold=settings.success_threshold, metric=settings.metric,
-                   pop_size=settings.pop_size, max_iter=settings.max_iter, **dict(task.params))
+    res = solve_ik(_chain(settings.robot), task.target, method=task.method, **call)
     task_time = time.perf_counter() - t0
     return {
         "algorithm": task.label, "target": task.target_index, "run": task.run,
-        "method": res.method,
+        "method": res.method, "params": _jsonable(res.settings),
         "seed": {"entropy": settings.seed,
                  "spawn_key": list(task_spawn_key(task.label, task.target_index, task.run))},
         "fitness": res.fitness, "success": res.success,
@@ -120,6 +129,10 @@ def run_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
         "run_fitness": [float(v) for v in res.run_fitness],
         "history": np.asarray(res.history, dtype=float),
     }
+
+
+def _jsonable(settings: dict[str, Any]) -> dict[str, Any]:
+    return {k: v.item() if isinstance(v, np.generic) else v for k, v in settings.items()}
 
 
 def run_pareto_task(settings: SolveSettings, task: Task) -> dict[str, Any]:

@@ -35,8 +35,18 @@ class IKMethod:
     solve: Callable[..., IKResult]
     keywords: tuple[str, ...]
     takes_algorithm_params: bool = False
+    study_keywords: tuple[str, ...] = ("mode", "seed")  # what a study's spec sets for it
     batch: Callable | None = None  # solve_batch(chain, targets, **keywords), where offered
     path: Callable | None = None  # solve_path(chain, poses, q0=…, **keywords), where offered
+
+    def study_call(self, spec_settings: dict, params: dict) -> dict:
+        """The keywords of one study task: the spec's settings this method takes, then the
+        algorithm parameter overrides (a metaheuristic's)."""
+        if params and not self.takes_algorithm_params:
+            raise ValueError(f"{self.name} takes no algorithm parameters, got "
+                             f"{', '.join(sorted(params))}")
+        return {**{k: spec_settings[k] for k in self.study_keywords if k in spec_settings},
+                **params}
 
     def check_keywords(self, given: dict) -> None:
         """A ValueError naming what ``self`` takes when ``given`` has anything else."""
@@ -61,7 +71,9 @@ def _paper_method(algorithm: str) -> IKMethod:
     return IKMethod(name=spec.name, summary=f"{spec.name} by the paper's rule ({spec.citation})",
                     solve=partial(paper_rule.solve, algorithm=spec.name),
                     keywords=_keywords(paper_rule.solve) + params,
-                    takes_algorithm_params=True)
+                    takes_algorithm_params=True,
+                    study_keywords=("mode", "seed", "max_failures", "success_threshold",
+                                    "metric", "pop_size", "max_iter"))
 
 
 def get_ik_method(name: str) -> IKMethod:
