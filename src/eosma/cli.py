@@ -1,19 +1,29 @@
-"""Command line: ``eosma robots | fk | solve | demo``. Exit 0 on success, 1 when a solve
-misses the success rule (the best found is still printed), 2 for bad input."""
+"""Command line: ``eosma robots | fk | solve | pareto | simulate | path | demo`` (and the
+``bench`` commands). Exit 0 on success, 1 when a solve misses the success rule (the best found
+is still printed or written), 2 for bad input."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from pathlib import Path
 
 import numpy as np
 
 LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 ANGLE_UNITS = ("rad", "deg")
 MAX_ANGLE_RAD = 4 * np.pi  # larger joint or Euler values are almost surely a unit mistake
+ROW_FILE_TYPES = (".csv", ".json", ".npy")  # --targets-file and --poses-file
+ROW_WIDTHS = "3 numbers (x y z), 6 (x y z α β γ) or 16 (a 4×4 matrix, row by row)"
+BATCH_OUT_TYPES = (".csv", ".json")
+PROGRESS_MIN_TARGETS = 2000  # a progress bar above this many targets (stderr a terminal)
+PATH_STEPS = 200  # poses of a straight-line path by default
+ERROR_FLOOR = 1e-17  # exact zeros drawn here on the log-scale error panel
+LISTED = 10  # failed rows / discontinuities printed in full; the rest counted
 
 # The paper's simulation case ("Simulation and test", Table 9)
 DEMO_START_DEG = (45.0, 0.0, 45.0, 0.0, 45.0, 0.0, 0.0)
@@ -220,6 +230,13 @@ def _print_result(res, args, extra: dict | None = None) -> None:
 def cmd_solve(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik
 
+    if args.targets_file:
+        return _solve_batch(args)
+    if args.out is not None:
+        raise InputError("--out goes with --targets-file")
+    if args.target is None and args.matrix_json is None:
+        raise InputError("give the target: --target X Y Z [A B G], --target X Y Z --quat W X "
+                         "Y Z, --matrix-json FILE, or many in --targets-file FILE")
     chain = _robot(args)
     target = _parse_target(args, chain)
     oriented = target.ndim == 2 or target.shape[0] == 6
@@ -236,6 +253,291 @@ def cmd_solve(args: argparse.Namespace) -> int:
         raise InputError(str(exc)) from None
     _print_result(res, args)
     return 0 if res.success else 1
+
+
+def _solve_batch_checks(args: argparse.Namespace) -> None:
+    """The options that do not go with ``--targets-file`` (before anything is read)."""
+    if args.target is not None or args.matrix_json or args.quat is not None:
+        raise InputError("give either --targets-file or --target / --matrix-json, not both")
+    if args.method.upper() != "EOSMA-LM":
+        raise InputError(f"--targets-file solves with EOSMA-LM only, not --method "
+                         f"{args.method}; solve one target at a time for the other methods")
+    if args.metric == "euler":
+        raise InputError("--targets-file solves with EOSMA-LM, which uses the geodesic "
+                         "rotation error; drop --metric euler")
+
+
+def _read_rows_file(path: str, what: str) -> np.ndarray:
+    """The rows of a .csv, .json or .npy file, unscaled: (M, 3), (M, 6) or (M, 4, 4)."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in ROW_FILE_TYPES:
+        raise InputError(f"{what} {path}: unknown file type {suffix or '(no suffix)'}; use "
+                         f"{', '.join(ROW_FILE_TYPES)}")
+    try:
+        if suffix == ".npy":
+            arr = _read_npy_rows(path, what)
+        elif suffix == ".json":
+            arr = _read_json_rows(path, what)
+        else:
+            arr = _read_csv_rows(path, what)
+    except OSError as exc:
+        raise InputError(f"cannot read {what} {path}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise InputError(f"{what} {path} is not a UTF-8 text file") from None
+    if arr.shape[0] == 0:
+        raise InputError(f"{what} {path} holds no rows")
+    if arr.ndim == 2 and arr.shape[1] == 16:
+        arr = arr.reshape(-1, 4, 4)
+    return arr
+
+
+def _read_csv_rows(path: str, what: str) -> np.ndarray:
+    rows: list[list[float]] = []
+    first_line = 0
+    header_seen = False
+    with open(path, encoding="utf-8-sig") as fh:
+        for lineno, line in enumerate(fh, 1):
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            cells = [c.strip() for c in text.split(",")] if "," in text else text.split()
+            try:
+                values = [float(c) for c in cells]
+            except ValueError:
+                if not rows and not header_seen:  # a header line
+                    header_seen = True
+                    continue
+                bad = next(c for c in cells if not _is_number(c))
+                raise InputError(f"{what} {path}, line {lineno}: {bad!r} is not a "
+                                 "number") from None
+            if len(values) not in (3, 6, 16):
+                raise InputError(f"{what} {path}, line {lineno}: {len(values)} numbers; each "
+                                 f"row needs {ROW_WIDTHS}")
+            if rows and len(values) != len(rows[0]):
+                raise InputError(f"{what} {path}, line {lineno}: {len(values)} numbers, but "
+                                 f"line {first_line} has {len(rows[0])}; all rows need the "
+                                 "same form")
+            if not rows:
+                first_line = lineno
+            rows.append(values)
+    return np.array(rows, dtype=float).reshape(len(rows), len(rows[0]) if rows else 3)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _read_json_rows(path: str, what: str) -> np.ndarray:
+    with open(path, encoding="utf-8-sig") as fh:
+        try:
+            data = json.load(fh)
+        except json.JSONDecodeError as exc:
+            raise InputError(f"{what} {path} is not JSON: {exc.msg} (line {exc.lineno})") \
+                from None
+    if not isinstance(data, list):
+        raise InputError(f"{what} {path} must hold a list of rows, each {ROW_WIDTHS} or a "
+                         "4×4 nested list")
+    rows = []
+    for i, row in enumerate(data):
+        try:
+            arr = np.array(row, dtype=float)  # null reads as NaN: that row fails alone
+        except (TypeError, ValueError):
+            arr = np.zeros(0)
+        if arr.shape == (16,):
+            arr = arr.reshape(4, 4)
+        if arr.shape not in ((3,), (6,), (4, 4)):
+            raise InputError(f"{what} {path}, row {i}: needs {ROW_WIDTHS} or a 4×4 nested "
+                             "list")
+        if rows and arr.shape != rows[0].shape:
+            raise InputError(f"{what} {path}, row {i}: not of the form of row 0; all rows "
+                             "need the same form")
+        rows.append(arr)
+    return np.array(rows) if rows else np.zeros((0, 3))
+
+
+def _read_npy_rows(path: str, what: str) -> np.ndarray:
+    try:
+        arr = np.load(path, allow_pickle=False)
+    except ValueError as exc:
+        raise InputError(f"{what} {path} is not a plain .npy array: {exc}") from None
+    if not isinstance(arr, np.ndarray) or arr.dtype.kind not in "iuf":
+        raise InputError(f"{what} {path} must hold real numbers")
+    if not ((arr.ndim == 2 and arr.shape[1] in (3, 6, 16))
+            or (arr.ndim == 3 and arr.shape[1:] == (4, 4))):
+        raise InputError(f"{what} {path} has shape {arr.shape}; it needs (M, 3), (M, 6), "
+                         "(M, 16) or (M, 4, 4)")
+    return arr.astype(float)
+
+
+def _scale_rows(arr: np.ndarray, args: argparse.Namespace, chain, what: str) -> np.ndarray:
+    """Rows (M, 3), (M, 6) or (M, 4, 4) in --length-unit / --angle-unit → m and rad, with the
+    unit-mistake checks of ``--target`` on every finite row (NaN rows fail alone later)."""
+    arr = np.array(arr, dtype=float)
+    label = (lambda i: f"{what} row {i}") if arr.shape[0] > 1 else (lambda i: what)
+    scale = LENGTH_UNITS[args.length_unit]
+    if arr.ndim == 3:
+        arr[:, :3, 3] *= scale
+        positions = arr[:, :3, 3]
+    else:
+        arr[:, :3] *= scale
+        positions = arr[:, :3]
+        if arr.shape[1] == 6:
+            arr[:, 3:] = _to_rad(arr[:, 3:], args.angle_unit)
+            with np.errstate(invalid="ignore"):
+                wild = np.flatnonzero(np.any(np.abs(arr[:, 3:]) > MAX_ANGLE_RAD, axis=1))
+            if wild.size:
+                raise InputError(f"{label(wild[0])}: Euler angles beyond ±4π rad; did you mean "
+                                 "--angle-unit deg?")
+    distance = np.linalg.norm(positions - chain.frames[0, :, 3], axis=1)
+    with np.errstate(invalid="ignore"):
+        far = np.flatnonzero(distance > 10 * chain.reach)
+    if far.size:
+        try:
+            _check_reach(positions[far[0]], chain)
+        except InputError as exc:
+            raise InputError(f"{label(far[0])}: {exc}") from None
+    return arr
+
+
+def _check_out_file(path: str, types: Sequence[str]) -> Path:
+    """``path`` can be written (its folder exists and is writable) and has one of ``types``."""
+    out = Path(path)
+    if out.suffix.lower() not in types:
+        raise InputError(f"--out {path}: give a file name ending in {' or '.join(types)}")
+    if out.is_dir():
+        raise InputError(f"--out {path} is a folder; give a file name")
+    folder = out.parent
+    if not folder.is_dir():
+        raise InputError(f"--out {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK) or (out.exists()
+                                                    and not os.access(out, os.W_OK)):
+        raise InputError(f"--out {path}: cannot write there (permission denied)")
+    return out
+
+
+def _check_out_dir(path: str) -> Path:
+    """``path`` is a writable folder or can be created as one (nothing is created here)."""
+    out = Path(path)
+    if out.exists():
+        if not out.is_dir():
+            raise InputError(f"--out {path} exists and is not a folder")
+        if not os.access(out, os.W_OK | os.X_OK):
+            raise InputError(f"--out {path}: cannot write in this folder (permission denied)")
+        return out
+    parent = out.absolute().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"--out {path}: cannot create it, {parent} is not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"--out {path}: cannot create it in {parent} (permission denied)")
+    return out
+
+
+def _write_csv(path: Path, header: Sequence[str], rows) -> None:
+    import csv
+
+    try:
+        with open(path, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(header)
+            writer.writerows(rows)
+    except OSError as exc:
+        raise InputError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+def _csv_bool(value) -> str:
+    return "true" if value else "false"
+
+
+@contextlib.contextmanager
+def _progress(total: int, label: str) -> Iterator:
+    """A Rich progress bar on stderr as ``on_progress(done, total)``, or None for small jobs
+    and when stderr is not a terminal."""
+    isatty = getattr(sys.stderr, "isatty", None)
+    if total <= PROGRESS_MIN_TARGETS or not (isatty and isatty()):
+        yield None
+        return
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                  TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
+                  console=Console(stderr=True)) as bar:
+        task = bar.add_task(label, total=total)
+        yield lambda done, _total: bar.update(task, completed=done)
+
+
+def _worst(values: np.ndarray, mask: np.ndarray) -> float | None:
+    chosen = values[mask]
+    chosen = chosen[np.isfinite(chosen)]
+    return float(chosen.max()) if chosen.size else None
+
+
+def _solve_batch(args: argparse.Namespace) -> int:
+    """``eosma solve --targets-file FILE``: every row with solve_ik_batch."""
+    from eosma.ik import solve_ik_batch
+
+    _solve_batch_checks(args)
+    chain = _robot(args)
+    targets = _scale_rows(_read_rows_file(args.targets_file, "--targets-file"), args, chain,
+                          "--targets-file")
+    out = None if args.out is None else _check_out_file(args.out, BATCH_OUT_TYPES)
+    m = targets.shape[0]
+    with _progress(m, f"solving {m} targets") as on_progress:
+        res = solve_ik_batch(chain, targets, seed=args.seed, max_failures=args.max_failures,
+                             mode=args.mode, on_progress=on_progress)
+    unit = args.angle_unit
+    solved = int(res.success.sum())
+    data = {"seed": res.seed, "time_s": res.time_s, "mode": res.mode, "angle_unit": unit,
+            "method": res.method, "robot": chain.name, "targets": m, "solved": solved,
+            "solve_rate": res.solve_rate, "rows": res.rows(unit)}
+    if out is not None:
+        if out.suffix.lower() == ".json":
+            try:
+                out.write_text(json.dumps(data, indent=2) + "\n")
+            except OSError as exc:
+                raise InputError(f"cannot write {out}: {exc.strerror or exc}") from None
+        else:
+            q = _from_rad(res.q, unit).tolist()
+            _write_csv(out, ["index", "success", "position_error_m", "rotation_error_rad",
+                             "attempts", "found_from", "reason"]
+                       + [f"q{j + 1}" for j in range(chain.dof)],
+                       ([i, _csv_bool(res.success[i]), float(res.position_error[i]),
+                         float(res.rotation_error[i]), int(res.attempts[i]), res.found_from[i],
+                         res.reason[i], *q[i]] for i in range(m)))
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0 if solved == m else 1
+    pos = _worst(res.position_error, res.success)
+    rot = _worst(res.rotation_error, res.success)
+    print(f"{'targets':<22}{m}  ({chain.name}, {res.mode} mode, {res.method}, seed {res.seed})")
+    print(f"{'solved':<22}{solved} of {m}")
+    print(f"{'time':<22}{res.time_s * 1e3:.1f} ms, {res.solve_rate:.0f} solves/s")
+    print(f"{'worst position error':<22}" + ("n/a" if pos is None else f"{pos:.3e} m")
+          + "  (solved rows)")
+    if res.mode == "pose":
+        print(f"{'worst rotation error':<22}" + ("n/a" if rot is None else f"{rot:.3e} rad")
+              + "  (solved rows)")
+    failed = np.flatnonzero(~res.success)
+    for i in failed[:LISTED]:
+        print(f"  row {i} failed: {res.reason[i]}")
+    if failed.size > LISTED:
+        print(f"  … and {failed.size - LISTED} more failed rows")
+    if out is not None:
+        print(f"wrote {m} rows to {out}")
+    return 0 if solved == m else 1
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
@@ -277,12 +579,18 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0 if all(res.success for _, res in runs) else 1
 
 
-def _plot_front(res, path: str) -> None:
+def _pyplot():
+    """matplotlib.pyplot on the Agg backend (imported on first use)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def _plot_front(res, path: str) -> None:
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4.2), dpi=150)
     ax.plot(res.F[:, 0], res.F[:, 1], "o", ms=3.5, label=f"{res.method} front")
     k = res.F[res.knee]
@@ -384,6 +692,145 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0 if res.success else 1
 
 
+def _path_poses(args: argparse.Namespace, chain) -> np.ndarray:
+    """The poses of ``eosma path`` in m and rad: a straight line --start → --end in --steps
+    poses, or the rows of --poses-file."""
+    from eosma.ik import straight_line
+
+    if args.poses_file:
+        if args.start is not None or args.end is not None:
+            raise InputError("give either --poses-file or --start and --end, not both")
+        if args.steps is not None:
+            raise InputError("--steps goes with --start and --end (a straight line)")
+        return _scale_rows(_read_rows_file(args.poses_file, "--poses-file"), args, chain,
+                           "--poses-file")
+    if args.start is None or args.end is None:
+        raise InputError("give the path: --start X Y Z A B G and --end X Y Z A B G, or "
+                         "--poses-file FILE")
+    steps = PATH_STEPS if args.steps is None else args.steps
+    if not 2 <= steps <= 10**7:
+        raise InputError(f"--steps must be in [2, 10000000], got {steps}")
+    ends = [_scale_rows(_finite(values, name)[None, :], args, chain, name)[0]
+            for name, values in (("--start", args.start), ("--end", args.end))]
+    return straight_line(ends[0], ends[1], steps)
+
+
+def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
+    if args.q0 is None:
+        return None
+    q0 = _finite(args.q0, "--q0")
+    if q0.shape[0] != chain.dof:
+        raise InputError(f"--q0 needs {chain.dof} values for {chain.name}, got {q0.shape[0]}")
+    q0 = _to_rad(q0, args.angle_unit)
+    if np.any(np.abs(q0) > MAX_ANGLE_RAD):
+        raise InputError(f"--q0 values beyond ±{MAX_ANGLE_RAD:.2f} rad; did you mean "
+                         "--angle-unit deg?")
+    if not chain.within_limits(q0):
+        print(f"note: --q0 lies outside {chain.name}'s joint limits", file=sys.stderr)
+    return q0
+
+
+def _plot_path(res, path: Path, angle_unit: str) -> None:
+    """Joint angles along the path, and the position / rotation errors (log scale), with each
+    discontinuity as a vertical line."""
+    plt = _pyplot()
+    x = np.arange(res.q.shape[0])
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.5, 5.6), dpi=150)
+    q = _from_rad(res.q, angle_unit)
+    for j in range(q.shape[1]):
+        top.plot(x, q[:, j], lw=1.2, label=f"θ{j + 1}")
+    top.set_ylabel(f"joint angle ({'°' if angle_unit == 'deg' else 'rad'})")
+    top.legend(ncol=4, fontsize=7)
+    bottom.semilogy(x, np.maximum(res.position_error, ERROR_FLOOR), lw=1.2,
+                    label="position error (m)")
+    if np.isfinite(res.rotation_error).any():
+        bottom.semilogy(x, np.maximum(res.rotation_error, ERROR_FLOOR), lw=1.2,
+                        label="rotation error (rad)")
+    tol = res.settings.get("tol")
+    if tol:
+        bottom.axhline(tol, ls=":", color="grey", lw=1, label=f"tolerance {tol:g}")
+    for k, gap in enumerate(res.discontinuities):
+        for ax in (top, bottom):
+            ax.axvline(gap.index, color="crimson", lw=0.8, alpha=0.6,
+                       label="discontinuity" if k == 0 and ax is bottom else None)
+    bottom.set_xlabel("pose index")
+    bottom.set_ylabel("error")
+    bottom.legend(fontsize=7)
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    top.set_title(f"{len(x)} poses, {int(res.success.sum())} solved, "
+                  f"{len(res.discontinuities)} discontinuities")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def cmd_path(args: argparse.Namespace) -> int:
+    from eosma.ik import solve_ik, solve_path
+
+    chain = _robot(args)
+    poses = _path_poses(args, chain)
+    q0 = _path_q0(args, chain)
+    max_step = None
+    if args.max_step is not None:
+        if not (np.isfinite(args.max_step) and args.max_step > 0):
+            raise InputError("--max-step must be a positive number")
+        max_step = float(_to_rad(args.max_step, args.angle_unit))
+    out = _check_out_dir(args.out)
+    seed, first = args.seed, None
+    if q0 is None:  # start on the branch the first pose's solve finds
+        try:
+            first = solve_ik(chain, poses[0], mode=args.mode, seed=args.seed)
+        except ValueError as exc:
+            raise InputError(f"pose 0: {exc}; give --q0") from None
+        q0, seed = first.q, first.seed
+        if not first.success:
+            print(f"note: pose 0 not reached ({first.reason}); the path starts from the best "
+                  "found", file=sys.stderr)
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed)
+    unit = args.angle_unit
+    out.mkdir(parents=True, exist_ok=True)
+    csv_file, figure = out / "path.csv", out / f"path.{args.format}"
+    q = _from_rad(res.q, unit).tolist()
+    _write_csv(csv_file, ["index", "success", "position_error_m", "rotation_error_rad",
+                          "step_rad"] + [f"q{j + 1}" for j in range(chain.dof)],
+               ([i, _csv_bool(res.success[i]), float(res.position_error[i]),
+                 float(res.rotation_error[i]), float(res.steps[i]), *q[i]]
+                for i in range(len(q))))
+    _plot_path(res, figure, unit)
+    solved = int(res.success.sum())
+    ok = res.continuous
+    if args.json:
+        print(json.dumps({
+            "robot": chain.name, "poses": len(q), "solved": solved, "continuous": ok,
+            "max_step_rad": res.max_step, "mode": res.mode, "seed": res.seed,
+            "time_s": res.time_s, "angle_unit": unit,
+            "q0": _from_rad(np.asarray(q0), unit).tolist(),
+            "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
+            "discontinuities": [{"index": d.index, "reason": d.reason}
+                                for d in res.discontinuities],
+            "csv": str(csv_file), "figure": str(figure)}, indent=2))
+        return 0 if ok else 1
+    step_unit = "°" if unit == "deg" else " rad"
+    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(q)} poses solved, "
+          f"{len(res.discontinuities)} discontinuities ({chain.name}, {res.mode} mode, seed "
+          f"{res.seed})")
+    if first is not None:
+        print(f"q0 from solving pose 0 ({first.found_from or 'not reached'}): "
+              + "  ".join(f"{v:.4f}" for v in _from_rad(first.q, unit)))
+    if np.isfinite(res.steps).any():
+        print(f"max joint step {float(_from_rad(res.max_step, unit)):.4g}{step_unit} (pose "
+              f"{int(np.nanargmax(res.steps))})")
+    for gap in res.discontinuities[:LISTED]:
+        print(f"  pose {gap.index}: {gap.reason}")
+    if len(res.discontinuities) > LISTED:
+        print(f"  … and {len(res.discontinuities) - LISTED} more (all in --json)")
+    print(f"wall {res.time_s * 1e3:.1f} ms" + ("" if first is None else
+                                              f" (+ {first.time_s * 1e3:.1f} ms for q0)"))
+    print(f"wrote {csv_file} and {figure}")
+    return 0 if ok else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="eosma", description="Inverse kinematics of redundant arms with EOSMA.")
@@ -405,9 +852,27 @@ def build_parser() -> argparse.ArgumentParser:
                    help="unit of the printed position (default m)")
     p.set_defaults(func=cmd_fk)
 
-    p = sub.add_parser("solve", help="joint angles for a position or a pose")
+    p = sub.add_parser(
+        "solve", help="joint angles for a position or a pose, or for every row of a file",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Joint angles for one target (--target, --quat, --matrix-json), or for "
+                    "every row of\n--targets-file with EOSMA-LM in parallel (exit 1 if any "
+                    "row fails; all rows are\nstill written).",
+        epilog="examples:\n"
+               "  eosma solve --target 50 -75 75 0 0 0 --length-unit cm --angle-unit deg\n"
+               "  eosma solve --robot panda --targets-file poses.csv --out solutions.csv "
+               "--seed 1")
     _add_robot_args(p)
     _add_pose_args(p)
+    p.add_argument("--targets-file", metavar="FILE",
+                   help="many targets: .csv (rows of 3, 6 or 16 numbers: x y z, x y z α β γ, "
+                        "or a 4×4 matrix row by row; a header line is skipped), .json (a list "
+                        "of such rows or 4×4 nested lists) or .npy ((M, 3), (M, 6), (M, 16) or "
+                        "(M, 4, 4)); in --length-unit and --angle-unit")
+    p.add_argument("--out", metavar="FILE",
+                   help="with --targets-file: write one row per target to FILE.csv (index, "
+                        "success, position_error_m, rotation_error_rad, attempts, found_from, "
+                        "reason, q1..qn in --angle-unit) or FILE.json")
     p.add_argument("--mode", choices=("position", "pose"),
                    help="default: pose when an orientation is given, else position")
     p.add_argument("--method", default="EOSMA-LM",
@@ -419,7 +884,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, help="random seed (default: fresh, and printed)")
     p.add_argument("--max-failures", type=int,
                    help="failed runs allowed before giving up (default 10 as in the paper; "
-                        "50 attempts for EOSMA-LM)")
+                        "78 fallback starts for EOSMA-LM)")
     p.add_argument("--length-unit", choices=tuple(LENGTH_UNITS), default="m",
                    help="unit of the target position (default m)")
     p.add_argument("--angle-unit", choices=ANGLE_UNITS, default="rad",
@@ -463,6 +928,45 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="simulation", help="output folder (default ./simulation)")
     p.add_argument("--format", choices=("png", "svg"), default="png", help="figure format")
     p.set_defaults(func=cmd_simulate)
+
+    p = sub.add_parser(
+        "path", help="follow a Cartesian path: joint angles pose by pose, on one branch",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Joint angles along a straight line (--start → --end, --steps poses) or "
+                    "the rows of\n--poses-file, each pose refined from the previous answer. "
+                    "Writes OUT/path.csv and\nOUT/path.png (or .svg); exit 1 if a pose is not "
+                    "reached or the path jumps branch.",
+        epilog="example:\n"
+               "  eosma path --robot panda --start 0.307 0 0.59 0 0 45 "
+               "--end 0.307 0.2 0.49 0 0 45 \\\n"
+               "      --angle-unit deg --steps 100 --max-step 2 --out panda-line")
+    _add_robot_args(p)
+    p.add_argument("--start", nargs=6, type=float, metavar=("X", "Y", "Z", "A", "B", "G"),
+                   help="first pose: position and Eq. 26 angles")
+    p.add_argument("--end", nargs=6, type=float, metavar=("X", "Y", "Z", "A", "B", "G"),
+                   help="last pose of the straight line")
+    p.add_argument("--steps", type=int,
+                   help=f"poses on the straight line, both ends included (default {PATH_STEPS})")
+    p.add_argument("--poses-file", metavar="FILE",
+                   help="the poses instead, one per row, as for `eosma solve --targets-file`")
+    p.add_argument("--q0", nargs="+", type=float, metavar="Q",
+                   help="the joints to start from (default: solve the first pose)")
+    p.add_argument("--max-step", type=float, metavar="ANGLE",
+                   help="largest joint change between poses, in --angle-unit; a larger one is "
+                        "a discontinuity (default: only branch jumps and misses are)")
+    p.add_argument("--mode", choices=("position", "pose"),
+                   help="default: pose when the poses carry an orientation")
+    p.add_argument("--seed", type=int, help="random seed (default: fresh, and printed)")
+    p.add_argument("--length-unit", choices=tuple(LENGTH_UNITS), default="m",
+                   help="unit of the positions (default m)")
+    p.add_argument("--angle-unit", choices=ANGLE_UNITS, default="rad",
+                   help="unit of the Euler angles, --q0, --max-step and the written joints "
+                        "(default rad)")
+    p.add_argument("--out", default="path-out", help="output folder (default ./path-out)")
+    p.add_argument("--format", choices=("png", "svg"), default="png", help="figure format")
+    p.add_argument("--json", action="store_true",
+                   help="print JSON: poses, solved, continuous, max_step_rad, discontinuities")
+    p.set_defaults(func=cmd_path)
 
     p = sub.add_parser("demo", help="solve the paper's simulation case θ1 → P2")
     p.add_argument("--seed", type=int, default=2022, help="random seed (default 2022)")
