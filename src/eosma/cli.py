@@ -108,17 +108,25 @@ def cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def _joint_values(values, option: str, chain, angle_unit: str) -> np.ndarray:
+    """``option``'s joint values in rad: one per joint, finite, and not beyond ±4π (degrees
+    passed as radians)."""
+    q = _finite(values, option)
+    if q.shape[0] != chain.dof:
+        raise InputError(f"{option} needs {chain.dof} values for {chain.name}, got "
+                         f"{q.shape[0]}")
+    q = _to_rad(q, angle_unit)
+    if np.any(np.abs(q) > MAX_ANGLE_RAD):
+        raise InputError(f"{option} values beyond ±{MAX_ANGLE_RAD:.2f} rad; did you mean "
+                         "--angle-unit deg?")
+    return q
+
+
 def cmd_fk(args: argparse.Namespace) -> int:
     from eosma.kinematics import euler_eq26, matrix_to_quaternion
 
     chain = _robot(args)
-    q = _finite(args.q, "--q")
-    if q.shape[0] != chain.dof:
-        raise InputError(f"--q needs {chain.dof} values for {chain.name}, got {q.shape[0]}")
-    q = _to_rad(q, args.angle_unit)
-    if np.any(np.abs(q) > MAX_ANGLE_RAD):
-        raise InputError(f"joint values beyond ±{MAX_ANGLE_RAD:.2f} rad; did you mean "
-                         "--angle-unit deg?")
+    q = _joint_values(args.q, "--q", chain, args.angle_unit)
     T = chain.fk(q)
     scale = LENGTH_UNITS[args.length_unit]
     position = T[:3, 3] / scale
@@ -462,19 +470,9 @@ def _progress(total: int, label: str) -> Iterator:
     if total <= PROGRESS_MIN_TARGETS or not (isatty and isatty()):
         yield None
         return
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
+    from eosma.progress import progress_bar
 
-    with Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                  TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
-                  console=Console(stderr=True)) as bar:
+    with progress_bar() as bar:
         task = bar.add_task(label, total=total)
         yield lambda done, _total: bar.update(task, completed=done)
 
@@ -589,6 +587,12 @@ def _pyplot():
     return plt
 
 
+def _save_figure(fig, path) -> None:
+    fig.tight_layout()
+    fig.savefig(path)
+    _pyplot().close(fig)
+
+
 def _plot_front(res, path: str) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 4.2), dpi=150)
@@ -604,9 +608,7 @@ def _plot_front(res, path: str) -> None:
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save_figure(fig, path)
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
@@ -718,13 +720,7 @@ def _path_poses(args: argparse.Namespace, chain) -> np.ndarray:
 def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
     if args.q0 is None:
         return None
-    q0 = _finite(args.q0, "--q0")
-    if q0.shape[0] != chain.dof:
-        raise InputError(f"--q0 needs {chain.dof} values for {chain.name}, got {q0.shape[0]}")
-    q0 = _to_rad(q0, args.angle_unit)
-    if np.any(np.abs(q0) > MAX_ANGLE_RAD):
-        raise InputError(f"--q0 values beyond ±{MAX_ANGLE_RAD:.2f} rad; did you mean "
-                         "--angle-unit deg?")
+    q0 = _joint_values(args.q0, "--q0", chain, args.angle_unit)
     if not chain.within_limits(q0):
         print(f"note: --q0 lies outside {chain.name}'s joint limits", file=sys.stderr)
     return q0
@@ -760,9 +756,7 @@ def _plot_path(res, path: Path, angle_unit: str) -> None:
         ax.grid(alpha=0.3)
     top.set_title(f"{len(x)} poses, {int(res.success.sum())} solved, "
                   f"{len(res.discontinuities)} discontinuities")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    _save_figure(fig, path)
 
 
 def cmd_path(args: argparse.Namespace) -> int:

@@ -29,6 +29,7 @@ from eosma.bench.spec import ExperimentSpec, resolve_algorithms, resolved_params
 from eosma.bench.store import Store
 from eosma.bench.targets import make_targets
 from eosma.bench.worker import SolveSettings, Task
+from eosma.progress import progress_bar
 
 TARGET_BATCH_S = 0.2
 MAX_BATCH = 64
@@ -110,22 +111,8 @@ class _Progress:
         self._failed_before = failed_before
         if not enabled:
             return
-        from rich.console import Console
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
-        self._bar = Progress(
-            TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-            TextColumn(("failures {task.fields[failures]}  " if failures else "")
-                       + "errors {task.fields[errors]}"),
-            TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
-            console=Console(stderr=True), transient=False)
+        self._bar = progress_bar(("failures {task.fields[failures]}  " if failures else "")
+                                 + "errors {task.fields[errors]}")
         self._id = self._bar.add_task(label, total=total, completed=done,
                                       failures=failed_before, errors=0)
         self._bar.start()

@@ -13,7 +13,8 @@ The first attempt that reaches the tolerances ends the search; with a ``q_ref`` 
 then walks in the Jacobian's null space towards ``q_ref`` (:func:`closest`). Streams: target
 ``index`` and fallback attempt ``a`` draw from xoshiro256++ seeded by SplitMix64 of the root
 words, the index and the attempt, so no two targets or attempts share a stream and a target's
-answer does not depend on the batch it came in, its place in it, or the thread count.
+answer depends only on the seed, the target and its index: not on the batch size, the chunking
+or the thread count.
 """
 
 from __future__ import annotations

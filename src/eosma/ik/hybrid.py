@@ -1,12 +1,13 @@
 """EOSMA-LM, eosma's default IK method (not the paper's): seed-first projected
 Levenberg–Marquardt with random restarts and an EOSMA global fallback, in one compiled call.
 
-Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, then the
-robot's named configurations, then ``max_failures`` fallbacks: ``RANDOM_STARTS`` uniform random
-starts, the rest short EOSMA runs (N = 20, 30 iterations, scenario 2 operators) whose best point
-starts the refinement. Each attempt is at most ``LM_STEPS`` damped least-squares steps; the first
-that reaches ``tol`` (1e-9 m and 1e-9 rad) ends the search, and with ``q_ref`` the answer then
-walks in the null space towards ``q_ref``.
+Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, then
+``LOCAL_STARTS`` starts in boxes of 0.05·2^k rad around them (only when one is given), the
+robot's named configurations, ``RANDOM_STARTS`` uniform random starts, and the rest of the
+``max_failures`` fallbacks as short EOSMA runs (N = 20, 30 iterations, scenario 2 operators)
+whose best point starts a refinement of ``LONG_LM_STEPS``. Every other attempt is at most
+``LM_STEPS`` damped least-squares steps; the first that reaches ``tol`` (1e-9 m and 1e-9 rad)
+ends the search, and with ``q_ref`` the answer then walks in the null space towards ``q_ref``.
 
 Why this order and budget (measured on 1000 random reachable poses per robot, seed-free
 attempts only, one thread, kernel time per target; ``benchmarks/bench_gradient_ik.py``):
@@ -21,9 +22,11 @@ fallbacks, LM steps      Panda med / p95 µs   iiwa14 med / p95 µs  paper7dof m
 ======================  ===================  ===================  ====================
 
 All reached 1e-9 on 100 % of poses except where marked. An EOSMA start costs about 20 random
-starts and converged no more often, so random starts come first and EOSMA is the last resort
-(targets near the limits or out of reach); 30 steps keep the tail short without losing
-slow convergers.
+starts and converged no more often there, so random starts come first and 30 steps keep the
+tail short. On the two Panda poses that 50 random starts missed in a batch of 10,000, an EOSMA
+start with 300 LM steps converged in 69 % and 34 % of 100 tries, against 44 % and 13 % for a
+random start with 300 steps (1.7 % and 0.7 % with 30): so EOSMA, with the long refinement, is
+the last resort for such poses (near the limits, or out of reach).
 """
 
 from __future__ import annotations
@@ -36,10 +39,9 @@ from typing import Any
 import numpy as np
 
 from eosma.ik import _solver
-from eosma.ik.problems import ROTATION_TOL, as_pose_rows, as_target
+from eosma.ik.problems import as_pose_rows, as_target, pose_matrix_problem
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.kinematics import Chain
-from eosma.kinematics._kernels import rotation_defect
 
 NAME = "EOSMA-LM"
 TOL = 1e-9  # m and rad
@@ -182,9 +184,9 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
 
 def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: float,
             use_rot: bool, bad: str | None = None) -> str:
-    status = int(stats[_solver.STATUS])
     if bad is not None:
         return bad
+    status = int(stats[_solver.STATUS])
     if status in _FOUND_FROM:
         what = "position and rotation errors" if use_rot else "position error"
         return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
@@ -202,15 +204,9 @@ def _pose_row(target) -> tuple[np.ndarray, bool]:
     """One target as a (1, 3, 4) pose row and whether it carries a rotation (the checks of
     :func:`~eosma.ik.problems.as_target`, without building a Target)."""
     arr = np.asarray(target)
-    if arr.shape == (4, 4) and arr.dtype == np.float64:
-        if not np.isfinite(arr).all():
-            raise ValueError("target matrix contains NaN or inf")
-        if not rotation_defect(arr) <= ROTATION_TOL:
-            raise ValueError("target matrix: the upper-left 3×3 block is not a rotation")
-        if arr[3, 0] != 0.0 or arr[3, 1] != 0.0 or arr[3, 2] != 0.0 or arr[3, 3] != 1.0:
-            raise ValueError("target matrix: last row must be (0, 0, 0, 1)")
+    if arr.shape == (4, 4) and arr.dtype == np.float64 and pose_matrix_problem(arr) is None:
         return arr[None, :3, :].copy(), True
-    tgt = as_target(target)
+    tgt = as_target(target)  # the other forms, and the error for a bad matrix
     rows = np.empty((1, 3, 4))
     rows[0, :, 3] = tgt.position
     rows[0, :, :3] = tgt.rotation if tgt.has_orientation else np.eye(3)
@@ -263,8 +259,9 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
                 null_gain: float = NULL_GAIN, on_progress=None) -> IKBatchResult:
     """EOSMA-LM on every row of ``targets``, in parallel over targets (numba threads).
 
-    Target i draws from its own streams, derived from ``seed`` and i alone, so its answer does
-    not depend on the batch size, the order or the thread count. ``on_progress(done, total)``
+    Target i draws from its own streams, derived from ``seed`` and its index i alone, so its
+    answer does not depend on the batch size, the chunking or the thread count.
+    ``on_progress(done, total)``
     is called after each chunk of ``BATCH_CHUNK`` targets.
     """
     t0 = time.perf_counter()

@@ -36,8 +36,6 @@ class IKMethod:
     keywords: tuple[str, ...]
     takes_algorithm_params: bool = False
     study_keywords: tuple[str, ...] = ("mode", "seed")  # what a study's spec sets for it
-    batch: Callable | None = None  # solve_batch(chain, targets, **keywords), where offered
-    path: Callable | None = None  # solve_path(chain, poses, q0=…, **keywords), where offered
 
     def study_call(self, spec_settings: dict, params: dict) -> dict:
         """The keywords of one study task: the spec's settings this method takes, then the
@@ -60,8 +58,7 @@ class IKMethod:
 HYBRID = IKMethod(
     name=hybrid.NAME, summary="seed-first projected LM, random restarts, EOSMA fallback "
                               "(eosma's own; to 1e-9 m / 1e-9 rad)",
-    solve=hybrid.solve, keywords=_keywords(hybrid.solve), batch=hybrid.solve_batch,
-    path=hybrid.solve_path)
+    solve=hybrid.solve, keywords=_keywords(hybrid.solve))
 
 
 @cache

@@ -49,6 +49,18 @@ def _finite(values: np.ndarray, what: str) -> np.ndarray:
     return values
 
 
+def pose_matrix_problem(T: np.ndarray) -> str | None:
+    """Why a 4×4 array is not a homogeneous pose (NaN or inf, no rotation block, a wrong last
+    row), or None when it is one."""
+    if not np.isfinite(T).all():
+        return "contains NaN or inf"
+    if not rotation_defect(T) <= ROTATION_TOL:
+        return "the upper-left 3×3 block is not a rotation"
+    if T[3, 0] != 0.0 or T[3, 1] != 0.0 or T[3, 2] != 0.0 or T[3, 3] != 1.0:
+        return "last row must be (0, 0, 0, 1)"
+    return None
+
+
 def as_target(target) -> Target:
     """A :class:`Target` from 3 numbers (position, m), 6 numbers (position m + Eq. 26 angles,
     rad) or a 4×4 homogeneous matrix."""
@@ -56,12 +68,10 @@ def as_target(target) -> Target:
         return target
     arr = np.asarray(target, dtype=float)
     if arr.shape == (4, 4):
-        _finite(arr, "target matrix")
+        problem = pose_matrix_problem(arr)
+        if problem is not None:
+            raise ValueError(f"target matrix: {problem}")
         R = arr[:3, :3]
-        if not rotation_defect(arr) <= ROTATION_TOL:
-            raise ValueError("target matrix: the upper-left 3×3 block is not a rotation")
-        if arr[3, 0] != 0.0 or arr[3, 1] != 0.0 or arr[3, 2] != 0.0 or arr[3, 3] != 1.0:
-            raise ValueError("target matrix: last row must be (0, 0, 0, 1)")
         return Target(arr[:3, 3].copy(), R.copy(), euler_eq26(R))
     arr = arr.reshape(-1)
     _finite(arr, "target")
@@ -95,16 +105,15 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
                          f"(M, 4, 4) matrices; got shape {arr.shape}")
     if rows.shape[0] == 0:
         raise ValueError("targets is empty")
-    finite = np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1)
     reasons: list[str | None] = [None] * rows.shape[0]
-    for i in np.flatnonzero(~finite):
-        reasons[i] = "the target contains NaN or inf"
     if arr.ndim == 3:
-        for i in np.flatnonzero(finite):
-            if not rotation_defect(rows[i]) <= ROTATION_TOL:
-                reasons[i] = "the target's upper-left 3×3 block is not a rotation"
-            elif not np.array_equal(arr[i, 3], (0.0, 0.0, 0.0, 1.0)):
-                reasons[i] = "the target's last row is not (0, 0, 0, 1)"
+        for i in range(rows.shape[0]):
+            problem = pose_matrix_problem(arr[i])
+            reasons[i] = None if problem is None else f"the target matrix: {problem}"
+    else:
+        finite = np.isfinite(arr).all(axis=1)
+        for i in np.flatnonzero(~finite):
+            reasons[i] = "the target contains NaN or inf"
     bad = [i for i, r in enumerate(reasons) if r is not None]
     rows[bad] = np.nan
     return rows, has_rotation, reasons

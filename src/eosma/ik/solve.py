@@ -4,24 +4,13 @@
 from __future__ import annotations
 
 import time
-from functools import lru_cache
 
 from eosma.ik import hybrid
 from eosma.ik.methods import DEFAULT, get_ik_method, solve_with
-from eosma.ik.paper_rule import SCENARIOS
 from eosma.ik.result import IKBatchResult, IKResult, PathResult
 from eosma.kinematics import Chain, get_robot
 
-__all__ = ["SCENARIOS", "IKResult", "solve_ik", "solve_ik_batch", "solve_path"]
-
-
-@lru_cache(maxsize=16)
-def _builtin(name: str) -> Chain:
-    return get_robot(name)
-
-
-def _chain(robot: str | Chain) -> Chain:
-    return _builtin(robot) if isinstance(robot, str) else get_robot(robot)
+__all__ = ["IKResult", "solve_ik", "solve_ik_batch", "solve_path"]
 
 
 def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -> IKResult:
@@ -31,12 +20,13 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     matrix; ``mode`` defaults to ``"position"`` for 3 numbers and ``"pose"`` otherwise.
 
     ``method="EOSMA-LM"`` (the default, eosma's own, :mod:`eosma.ik.hybrid`) refines from
-    ``x0``, then ``q_ref``, then the robot's named configurations, then random starts and short
-    EOSMA runs, by projected damped least squares to ``tol`` (1e-9 m and 1e-9 rad) inside the
-    joint limits, all in one compiled call. With ``q_ref`` the answer walks in the null space
-    towards ``q_ref``: the closest solution the local search reaches (``q_ref`` itself when it
-    already reaches the pose). Keywords: ``mode``, ``seed``, ``max_failures`` (fallback
-    starts, 60), ``tol``, ``x0``, ``q_ref``, ``null_gain``, ``metric`` (geodesic only).
+    ``x0``, then ``q_ref``, then starts around them, the robot's named configurations, random
+    starts and short EOSMA runs, by projected damped least squares to ``tol`` (1e-9 m and
+    1e-9 rad) inside the joint limits, all in one compiled call. With ``q_ref`` the answer
+    walks in the null space towards ``q_ref``: the closest solution the local search reaches
+    (``q_ref`` itself when it already reaches the pose). Keywords: ``mode``, ``seed``,
+    ``max_failures`` (fallback starts, 78), ``tol``, ``x0``, ``q_ref``, ``null_gain``,
+    ``metric`` (geodesic only).
 
     Any other name runs that algorithm by the paper's rule (:mod:`eosma.ik.paper_rule`):
     Table 3's settings for the mode, restarts until the fitness is below
@@ -47,7 +37,7 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     ``time_s`` is the wall time of the whole call, ``kernel_time_s`` the compiled part.
     """
     t0 = time.perf_counter()
-    res = solve_with(get_ik_method(method), _chain(robot), target, **keywords)
+    res = solve_with(get_ik_method(method), get_robot(robot), target, **keywords)
     res.time_s = time.perf_counter() - t0
     return res
 
@@ -59,13 +49,14 @@ def solve_ik_batch(robot: str | Chain, targets, *, seed=None, x0=None, q_ref=Non
     """EOSMA-LM on many targets at once, in parallel over targets in compiled code.
 
     ``targets``: (M, 3) positions, (M, 6) paper poses or (M, 4, 4) matrices; ``x0`` / ``q_ref``
-    (n,) for all or (M, n) per target. Target i draws from its own child streams of ``seed``,
-    so its answer does not depend on the batch size, the order or the thread count. A row
+    (n,) for all or (M, n) per target. Target i draws from streams derived from ``seed`` and
+    its index i alone, so its answer does not depend on the batch size, the chunking or the
+    thread count. A row
     with NaN, a matrix that is not a rotation, or a pose out of reach gets ``success=False``
     and its reason; the other rows are still solved. ``on_progress(done, total)`` is called
     as chunks finish.
     """
-    return hybrid.solve_batch(_chain(robot), targets, mode=mode, seed=seed, x0=x0, q_ref=q_ref,
+    return hybrid.solve_batch(get_robot(robot), targets, mode=mode, seed=seed, x0=x0, q_ref=q_ref,
                               tol=tol, max_failures=max_failures, null_gain=null_gain,
                               on_progress=on_progress)
 
@@ -78,6 +69,6 @@ def solve_path(robot: str | Chain, poses, *, q0, tol: float | None = None,
     previous answer (the first from ``q0``), so the closest branch is followed. Every
     discontinuity (a joint step over ``max_step`` rad, a pose reached only by leaving the
     branch, a pose not reached) is listed in ``discontinuities`` with its index and reason."""
-    return hybrid.solve_path(_chain(robot), poses, q0=q0, tol=tol, max_step=max_step,
+    return hybrid.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
                              mode=mode, seed=seed, max_failures=max_failures,
                              null_gain=null_gain)

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
@@ -42,7 +43,7 @@ class Chain:
     upper: np.ndarray
     joint_names: tuple[str, ...] = ()
     description: str = ""
-    named_configurations: dict[str, np.ndarray] = field(default_factory=dict)
+    named_configurations: Mapping[str, np.ndarray] = field(default_factory=dict)  # read-only
 
     def __post_init__(self) -> None:
         frames = np.ascontiguousarray(self.frames, dtype=np.float64)
@@ -71,6 +72,15 @@ class Chain:
         names = tuple(self.joint_names) or tuple(f"joint{i + 1}" for i in range(n))
         if len(names) != n:
             raise ValueError(f"{len(names)} joint names for {n} joints")
+        configs = {}
+        for key, value in dict(self.named_configurations).items():
+            q = np.array(value, dtype=np.float64).reshape(-1)
+            if q.shape != (n,):
+                raise ValueError(f"named configuration {key!r} has {q.shape[0]} values for "
+                                 f"{n} joints")
+            q.setflags(write=False)
+            configs[key] = q
+        object.__setattr__(self, "named_configurations", MappingProxyType(configs))
         for attr, value in (("frames", frames), ("joint_types", jt), ("lower", lower),
                             ("upper", upper), ("joint_names", names)):
             if isinstance(value, np.ndarray):

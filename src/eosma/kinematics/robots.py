@@ -74,18 +74,24 @@ def robot_names() -> list[str]:
     return sorted(_ROBOTS)
 
 
+_BUILT: dict[str, Chain] = {}
+
+
 def get_robot(robot: str | Chain) -> Chain:
-    """A built-in robot by name, or ``robot`` itself when it is already a :class:`Chain`."""
+    """A built-in robot by name (built once, then shared: a Chain is immutable), or ``robot``
+    itself when it is already a :class:`Chain`."""
     if isinstance(robot, Chain):
         return robot
     if not isinstance(robot, str):
         raise TypeError(f"robot must be a name or a Chain, got {type(robot).__name__}")
-    try:
-        factory = _ROBOTS[robot]
-    except KeyError:
-        raise ValueError(f"unknown robot {robot!r}; built-in robots: "
-                         f"{', '.join(robot_names())}") from None
-    return factory()
+    if robot not in _BUILT:
+        try:
+            factory = _ROBOTS[robot]
+        except KeyError:
+            raise ValueError(f"unknown robot {robot!r}; built-in robots: "
+                             f"{', '.join(robot_names())}") from None
+        _BUILT[robot] = factory()
+    return _BUILT[robot]
 
 
 def register_robot(name: str, factory: Callable[[], Chain]) -> None:
