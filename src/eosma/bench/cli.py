@@ -1,5 +1,5 @@
-"""``eosma bench run SPEC`` and ``eosma bench report DIR``. Light at import: the runner,
-SciPy, matplotlib and Dask load only when a bench command runs."""
+"""``eosma bench run SPEC``, ``eosma bench report DIR`` and ``eosma bench compare DIR...``.
+Light at import: the runner, SciPy, matplotlib and Dask load only when a bench command runs."""
 
 from __future__ import annotations
 
@@ -64,8 +64,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_report(args: argparse.Namespace) -> int:
     from eosma._cli_io import InputError, check_out_dir
+    from eosma.bench.errors import BenchError
     from eosma.bench.report import build_report
-    from eosma.bench.spec import BenchError
     from eosma.bench.store import FILENAME
     from eosma.extras import MissingExtraError, require
 
@@ -86,6 +86,25 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_compare(args: argparse.Namespace) -> int:
+    from eosma._cli_io import InputError, check_out_dir
+    from eosma.bench.compare import build_comparison
+    from eosma.bench.errors import BenchError
+    from eosma.extras import MissingExtraError, require
+
+    try:
+        require("matplotlib", "bench compare (its figure)")
+        check_out_dir(args.out, "--out")
+    except (MissingExtraError, InputError) as exc:
+        raise BenchError(str(exc)) from None
+    try:
+        paths = build_comparison(args.dirs, args.out, reference=args.reference)
+    except OSError as exc:
+        raise BenchError(f"cannot write the comparison into {args.out}: {exc}") from None
+    print(f"wrote {', '.join(str(p) for p in paths.values())}")
+    return 0
+
+
 def add_bench_commands(subparsers) -> None:
     """Add ``bench run`` and ``bench report`` to the ``eosma`` command's subparsers."""
     bench = subparsers.add_parser("bench", help="run and report comparison experiments")
@@ -93,7 +112,9 @@ def add_bench_commands(subparsers) -> None:
 
     p = sub.add_parser("run", help="run an experiment spec (resumes an unfinished one)")
     p.add_argument("spec", metavar="SPEC",
-                   help="built-in spec (scenario1, scenario2, mo-p1, mo-p2) or a TOML file")
+                   help="built-in spec (scenario1, scenario2, scenario1-panda, "
+                        "scenario2-iiwa14, …, each also as …-equal-nfev; mo-p1, mo-p2) or a "
+                        "TOML file")
     p.add_argument("--out", metavar="DIR", type=file_name,
                    help="output folder (default: bench-<spec name>)")
     p.add_argument("--algorithms", type=_algorithms, metavar="A,B,...",
@@ -120,3 +141,13 @@ def add_bench_commands(subparsers) -> None:
                    help="algorithm tested against the others (default EOSMA; MOEOSMA in a "
                         "bi-objective experiment)")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("compare", help="several studies side by side: a table per robot and "
+                                       "a Friedman ranking over all of them")
+    p.add_argument("dirs", metavar="DIR", type=file_name, nargs="+",
+                   help="output folders of single-objective bench runs")
+    p.add_argument("--out", metavar="DIR", type=file_name, required=True,
+                   help="folder for comparison.md, comparison.json and ranks.png")
+    p.add_argument("--reference", default="EOSMA",
+                   help="algorithm tested against the others in each study (default EOSMA)")
+    p.set_defaults(func=cmd_compare)

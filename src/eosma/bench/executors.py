@@ -19,9 +19,9 @@ from collections.abc import Callable, Iterator
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, TypeVar
 
+from eosma.bench.errors import BenchError
 from eosma.bench.fingerprint import cpu_target, portable_env
 from eosma.bench.lifetime import tie_to_parent
-from eosma.bench.spec import BenchError
 from eosma.bench.worker import SolveSettings, Task, init_worker, ping, run_batch, warm_up
 
 T = TypeVar("T")

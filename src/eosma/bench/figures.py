@@ -190,3 +190,22 @@ def hv_boxplot(values: Mapping[str, Sequence[float]], path: Path, title: str,
     ax.tick_params(axis="x", rotation=45)
     ax.grid(True, axis="y", alpha=0.3)
     _save(fig, path)
+
+
+def rank_heatmap(ranks: np.ndarray, labels: Sequence[str], studies: Sequence[str], path: Path,
+                 title: str) -> None:
+    """Mean Friedman rank of each algorithm (rows) in each study (columns), annotated; NaN
+    where a study lacks the algorithm."""
+    plt = _plt()
+    r = np.asarray(ranks, dtype=float)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.25 * len(studies), 1.0 + 0.38 * len(labels)))
+    image = ax.imshow(np.ma.masked_invalid(r), cmap="viridis_r", aspect="auto")
+    ax.set_xticks(range(len(studies)), studies, rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(labels)), labels, fontsize=8)
+    for (i, j), v in np.ndenumerate(r):
+        if np.isfinite(v):
+            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=7,
+                    color="white" if v > np.nanmean(r) else "black")
+    fig.colorbar(image, ax=ax, label="mean rank")
+    ax.set_title(title, fontsize=9)
+    _save(fig, path)

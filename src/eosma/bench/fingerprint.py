@@ -129,7 +129,7 @@ def check_resume(store, fingerprint: Mapping[str, str], allow_mixed: bool) -> li
     they would be made with another fingerprint than its own, unless ``allow_mixed`` (each
     session records its fingerprint, and the report flags a mix). A store without rows or
     fingerprint takes this one. Returns what differs (allowed)."""
-    from eosma.bench.spec import BenchError
+    from eosma.bench.errors import BenchError
 
     old = store.fingerprint()
     if old == dict(fingerprint):
@@ -152,7 +152,7 @@ def check_targets(store, fingerprint: Mapping[str, str] | None, allow_mixed: boo
     """The targets just computed differ from ``store``'s: a :class:`BenchError`, unless
     they were computed with another fingerprint and ``allow_mixed`` (the run then goes on
     with the stored targets)."""
-    from eosma.bench.spec import BenchError
+    from eosma.bench.errors import BenchError
 
     old = store.fingerprint()
     changed = differences(old, fingerprint) if old and fingerprint else []
@@ -174,7 +174,7 @@ def check_workers(reported: list[Mapping[str, str]], fingerprint: Mapping[str, s
     fingerprint of the rows they will make (with the workers' targets, ``a | b`` where
     they differ) and the differences, which raise a :class:`BenchError` unless
     ``allow_mixed``."""
-    from eosma.bench.spec import BenchError
+    from eosma.bench.errors import BenchError
 
     expected = target_of(fingerprint)
     found: list[str] = []

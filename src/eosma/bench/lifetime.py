@@ -12,7 +12,7 @@ import threading
 import time
 from pathlib import Path
 
-from eosma.bench.spec import BenchError
+from eosma.bench.errors import BenchError
 
 LOCK_NAME = ".eosma-bench.lock"
 _PR_SET_PDEATHSIG = 1

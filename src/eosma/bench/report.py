@@ -12,10 +12,11 @@ import numpy as np
 
 from eosma.bench import figures
 from eosma.bench import fingerprint as fingerprints
+from eosma.bench.errors import BenchError
 from eosma.bench.paper_tables import FIELDS as PAPER_FIELDS
 from eosma.bench.paper_tables import PAPER_SETTINGS, paper_table
 from eosma.bench.report_format import fmt, json_safe, plural, sessions_table
-from eosma.bench.spec import BenchError, ExperimentSpec
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.stats import AlgorithmStats, Friedman, compare
 from eosma.bench.store import Store
 
@@ -46,6 +47,9 @@ def _paper_context(spec: ExperimentSpec) -> tuple[str | None, dict, str]:
         note += (f" **This spec differs** (N = {spec.pop_size}, {spec.max_iter} iterations, "
                  f"threshold {spec.success_threshold:g}, {spec.max_failures} failures): the "
                  "columns are not like for like.")
+    if spec.max_nfev is not None:
+        note += (f" **Equal evaluations** ({spec.max_nfev:,} per run for every metaheuristic), "
+                 "not the paper's protocol: the columns are not like for like.")
     return caption, table, note
 
 
@@ -54,6 +58,20 @@ PROTOCOL_NOTE = (
     "same evaluations, so the evaluations per run differ by algorithm (EOSMA with q = 1, "
     "scenario 2, evaluates 2N points per iteration, twice what EO, SMA and most others do); "
     "see the Evaluations / run column.")
+EQUAL_NFEV_NOTE = (
+    "equal evaluations (`budget = \"nfev\"`): every metaheuristic's run may spend at most "
+    "N·T = {nfev:,} evaluations, and runs for as many iterations as spend them (the budget "
+    "divided by its evaluations per iteration: EOSMA with q = 1 does T/2), so that its "
+    "schedule runs to its end. eosma's own EOSMA-LM and MULTISTART-LM are not budgeted this "
+    "way: they stop at their tolerance, with their own restart budget. See the Evaluations / "
+    "run column.")
+
+
+def protocol_note(spec: ExperimentSpec) -> str:
+    """Which budget protocol the tables of ``spec`` follow, in one paragraph."""
+    if spec.max_nfev is None:
+        return PROTOCOL_NOTE
+    return EQUAL_NFEV_NOTE.format(nfev=spec.max_nfev)
 
 
 def _results_table(table: list[AlgorithmStats], reference: str) -> list[str]:
@@ -142,10 +160,15 @@ def _markdown(spec: ExperimentSpec, n_rows: int, n_expected: int, table: list[Al
     source = (f"file {t.file}" if t.file else
               f"random (FK of uniform joints), seed {spec.seed if t.seed is None else t.seed}")
     md = [f"# Experiment `{spec.name}`", "",
-          f"Robot {spec.robot}, mode **{spec.mode}** (metric {spec.metric}), "
+          f"Robot {spec.robot}"
+          + ("" if spec.urdf is None else f" (URDF {spec.urdf.path}, "
+             f"{spec.urdf.base_link or 'root'} → {spec.urdf.tip_link or 'leaf'})")
+          + f", mode **{spec.mode}** (metric {spec.metric}), "
           f"{plural(len(spec.algorithms), 'algorithm')}, {plural(t.count, 'target')} ({source}), "
           f"{plural(spec.runs, 'run')} per target and algorithm, N = {spec.pop_size}, "
-          f"{spec.max_iter} iterations, success when the "
+          f"{spec.max_iter} iterations"
+          + ("" if spec.max_nfev is None else f" (at most {spec.max_nfev:,} evaluations per run)")
+          + ", success when the "
           f"fitness is below {spec.success_threshold:g} (up to {spec.max_failures} runs), "
           f"seed {spec.seed}.", "",
           f"Tasks stored: {n_rows} of {n_expected}"
@@ -157,7 +180,7 @@ def _markdown(spec: ExperimentSpec, n_rows: int, n_expected: int, table: list[Al
           f"test of {reference} against the algorithm; Friedman rank is the mean rank over "
           "targets (1 = best). Evaluations / run is the median over tasks of a task's "
           "evaluations divided by the runs it made.", "",
-          f"Protocol: {PROTOCOL_NOTE}", "",
+          f"Protocol: {protocol_note(spec)}", "",
           *_results_table(table, reference), ""]
     if caption:
         md += [f"## Beside the paper ({caption})", "", paper_note, "",
@@ -223,7 +246,7 @@ def build_report(out: str | Path, reference: str | None = None) -> dict[str, Pat
         "friedman": {"mean_ranks": fr.mean_ranks, "n_targets": fr.n_targets,
                      "statistic": fr.statistic, "p_value": fr.p_value},
         "sessions": sessions, "mixed_fingerprints": fingerprints.is_mixed(sessions),
-        "figures": made, "timing": TIMING_NOTE,
+        "figures": made, "timing": TIMING_NOTE, "protocol": protocol_note(spec),
     }
     paths["json"].write_text(json.dumps(json_safe(data), indent=2) + "\n", encoding="utf-8")
     paths.update({name: out / name for name in made})

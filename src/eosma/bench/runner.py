@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 
 from eosma.bench import fingerprint as fingerprints
+from eosma.bench.errors import BenchError
 from eosma.bench.executors import call_portable, check_pool_options, make_pool
 from eosma.bench.spec import (
-    BenchError,
     ExperimentSpec,
     check_size,
     resolve_algorithms,
@@ -82,7 +82,8 @@ def settings_of(spec: ExperimentSpec) -> SolveSettings:
                          max_iter=spec.max_iter, max_failures=spec.max_failures,
                          success_threshold=spec.success_threshold, metric=spec.metric,
                          seed=spec.seed, archive_size=spec.archive_size,
-                         ref=None if spec.ref is None else tuple(spec.ref))
+                         ref=None if spec.ref is None else tuple(spec.ref),
+                         budget=spec.budget, urdf=spec.urdf)
 
 
 def all_tasks(spec: ExperimentSpec, targets: np.ndarray) -> list[Task]:

@@ -4,12 +4,16 @@
 A TOML spec (every key but ``mode`` and ``algorithms`` optional)::
 
     name = "my-study"            # default: the file name
-    robot = "paper7dof"
+    robot = "paper7dof"          # a built-in arm, or the name of the URDF chain below
+    urdf = "arm.urdf"            # a chain of a URDF file (relative to the TOML file) ...
+    base_link = "base"           # ... from this link (default: the root) ...
+    tip_link = "tool0"           # ... to this one (default: the only leaf)
     mode = "position"            # or "pose"
     seed = 2022
     runs = 1                     # runs per target and algorithm
     pop_size = 50                # default by mode (Table 3): 50 / 100
     max_iter = 500               # default by mode (Table 3): 500 / 1000
+    budget = "iterations"        # the paper's protocol; "nfev": equal evaluations (below)
     success_threshold = 1e-6     # the paper's rule ...
     max_failures = 10            # ... with at most 10 failed runs per task
     metric = "euler"             # or "geodesic" (pose mode)
@@ -19,6 +23,11 @@ A TOML spec (every key but ``mode`` and ``algorithms`` optional)::
     count = 100                  # random targets (FK of uniform random joints) ...
     seed = 7                     # ... from this seed (default: the spec seed)
     file = "targets.json"        # or read them (JSON or CSV, relative to the TOML file)
+
+``budget = "nfev"`` gives every metaheuristic the same evaluations per run, N·T =
+``pop_size × max_iter``, as ``max_nfev``; its iterations are that budget divided by its
+evaluations per iteration (EOSMA with q = 1: T/2), so that every schedule runs to its end.
+eosma's own EOSMA-LM and MULTISTART-LM stop at their tolerance and keep their restart budget.
 
 A bi-objective spec (``pareto_ik``: the paper's "Multi objective optimization") has one target,
 Table 8's pose ``P1-mo`` / ``P2-mo`` (the paper's P1 / P2 of its multi-objective study, not
@@ -46,6 +55,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from eosma.bench.arm import UrdfSource
+from eosma.bench.errors import SpecError
 from eosma.ik.problems import BIOBJECTIVE as MULTIOBJECTIVE
 from eosma.ik.problems import METRICS, MODES
 
@@ -56,21 +67,15 @@ PAPER_ARCHIVE = 100
 PAPER_MO_RUNS = 20
 RESERVED_PARAMS = ("pop_size", "max_iter", "archive_size")
 
-_TOP_KEYS = ("name", "robot", "mode", "targets", "algorithms", "runs", "pop_size", "max_iter",
+BUDGETS = ("iterations", "nfev")  # the paper's N and T for all; or equal evaluations N·T
+_TOP_KEYS = ("name", "robot", "urdf", "base_link", "tip_link", "urdf_sha256", "mode",
+             "targets", "algorithms", "runs", "pop_size", "max_iter", "budget",
              "success_threshold", "max_failures", "metric", "seed", "archive_size", "ref")
 # keys of single-objective specs only, and of bi-objective ones only
-_SO_KEYS = ("success_threshold", "max_failures")
+_SO_KEYS = ("success_threshold", "max_failures", "budget")
 _MO_KEYS = ("archive_size", "ref")
 _TARGET_KEYS = ("count", "seed", "file", "pose", "values")
 _ALGORITHM_KEYS = ("name", "label", "params")
-
-
-class BenchError(ValueError):
-    """Bad input to the experiment runner; reported in one line (exit status 2)."""
-
-
-class SpecError(BenchError):
-    """A bad experiment spec or option; the message says what and where."""
 
 
 # What one experiment may hold: its targets and tasks live in memory in the parent
@@ -262,9 +267,10 @@ class ExperimentSpec:
 
     Mode ``"biobjective"`` (``pareto_ik``): one single-pose target, multi-objective
     algorithms, ``archive_size`` (default 100) and the HV reference point ``ref`` (default:
-    the paper's for its poses P1 / P2 with metric ``euler`` on its arm); ``success_threshold``
-    and ``max_failures`` do not apply. ``notes`` (not part of the spec's identity) says what
-    a built-in spec left out.
+    the paper's for its poses P1 / P2 with metric ``euler`` on its arm); ``success_threshold``,
+    ``max_failures`` and ``budget`` do not apply. ``urdf``: the arm is that chain of a URDF
+    file, named ``robot``. ``notes`` (not part of the spec's identity) says what a built-in
+    spec left out.
     """
 
     name: str
@@ -281,6 +287,8 @@ class ExperimentSpec:
     seed: int = 2022
     archive_size: int | None = None
     ref: tuple[float, float] | None = None
+    budget: str = "iterations"
+    urdf: UrdfSource | None = None
     notes: tuple[str, ...] = field(default=(), compare=False, repr=False)
 
     @property
@@ -294,11 +302,16 @@ class ExperimentSpec:
             raise SpecError("name must be a non-empty string")
         if self.mode not in MODES:
             raise SpecError(f"mode must be one of {', '.join(MODES)}, got {self.mode!r}")
-        if self.robot not in robot_names():
+        if self.urdf is not None:
+            if not isinstance(self.urdf, UrdfSource):
+                raise SpecError("urdf must be a UrdfSource (give a path in a TOML spec)")
+        elif self.robot not in robot_names():
             raise SpecError(f"unknown robot {self.robot!r}; built-in robots: "
                             f"{', '.join(robot_names())}")
         if self.metric not in METRICS:
             raise SpecError(f"metric must be one of {', '.join(METRICS)}, got {self.metric!r}")
+        if self.budget not in BUDGETS:
+            raise SpecError(f"budget must be one of {', '.join(BUDGETS)}, got {self.budget!r}")
         if not self.algorithms:
             raise SpecError("a spec needs at least one algorithm")
         labels = [a.label for a in self.algorithms]
@@ -330,6 +343,8 @@ class ExperimentSpec:
             check_size(self, 1 if self.targets.single_pose else self.targets.count)
 
     def _check_multiobjective(self) -> None:
+        if self.budget != "iterations":
+            raise SpecError('budget = "nfev" is for single-objective specs')
         if not self.targets.single_pose:
             raise SpecError('mode = "biobjective" takes one target: targets.pose = "P1" / "P2" '
                             "or targets.values = [x, y, z, α, β, γ] (m, rad)")
@@ -353,17 +368,33 @@ class ExperimentSpec:
             raise SpecError(f"ref must be positive (errors are ≥ 0), got {list(ref)}")
         object.__setattr__(self, "ref", ref)
 
+    @property
+    def max_nfev(self) -> int | None:
+        """Each metaheuristic run's evaluations under ``budget = "nfev"`` (N·T), else None."""
+        return self.pop_size * self.max_iter if self.budget == "nfev" else None
+
+    def chain(self):
+        """The experiment's arm (:class:`~eosma.kinematics.Chain`)."""
+        from eosma.bench.arm import experiment_chain
+
+        return experiment_chain(self.robot, self.urdf)
+
     # ------------------------------------------------------------------ conversion
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready, canonical: two specs with equal dicts give equal results."""
+        """JSON-ready, canonical: two specs with equal dicts give equal results (the keys of
+        ``budget = "nfev"`` and of a URDF arm appear only when used, so that the stores of
+        earlier specs keep their identity)."""
+        extra = {} if self.urdf is None else self.urdf.to_dict()
         if self.multiobjective:
-            return {"name": self.name, "robot": self.robot, "mode": self.mode,
+            return {"name": self.name, "robot": self.robot, **extra, "mode": self.mode,
                     "targets": self.targets.to_dict(),
                     "algorithms": [a.to_dict() for a in self.algorithms], "runs": self.runs,
                     "pop_size": self.pop_size, "max_iter": self.max_iter,
                     "archive_size": self.archive_size, "metric": self.metric,
                     "ref": list(self.ref), "seed": self.seed}
-        return {"name": self.name, "robot": self.robot, "mode": self.mode,
+        if self.budget != "iterations":
+            extra["budget"] = self.budget
+        return {"name": self.name, "robot": self.robot, **extra, "mode": self.mode,
                 "targets": self.targets.to_dict(),
                 "algorithms": [a.to_dict() for a in self.algorithms], "runs": self.runs,
                 "pop_size": self.pop_size, "max_iter": self.max_iter,
@@ -395,7 +426,9 @@ class ExperimentSpec:
             raise SpecError("targets must be a table with count, seed or file")
         _check_keys(raw_targets, _TARGET_KEYS, "targets")
         fields = {k: data[k] for k in ("robot", "runs", "pop_size", "max_iter", "max_failures",
-                                       "metric", "seed", "archive_size", "ref") if k in data}
+                                       "metric", "seed", "archive_size", "ref", "budget")
+                  if k in data}
+        fields.update(_urdf_fields(data, base_dir))
         if "success_threshold" in data:
             fields["success_threshold"] = _number(data["success_threshold"],
                                                   "success_threshold")
@@ -449,6 +482,31 @@ class ExperimentSpec:
         return dataclasses.replace(self, **changes)
 
 
+def _urdf_fields(data: Mapping[str, Any], base_dir: Path | None) -> dict[str, Any]:
+    """``urdf`` (with ``robot`` defaulting to the file's name) from a spec mapping: a path
+    (relative to ``base_dir``) read now, or, from a store, the recorded source."""
+    if "urdf" not in data:
+        links = [k for k in ("base_link", "tip_link") if k in data]
+        if links:
+            raise SpecError(f"{' and '.join(links)} need a urdf file")
+        return {}
+    file = data["urdf"]
+    if not isinstance(file, str) or not file:
+        raise SpecError("urdf must be the path of a URDF file")
+    base, tip = data.get("base_link"), data.get("tip_link")
+    if data.get("urdf_sha256"):  # a stored spec: the source as recorded (checked at run time)
+        source = UrdfSource(file, base, tip, str(data["urdf_sha256"]))
+    else:
+        path = Path(file).expanduser()
+        if not path.is_absolute() and base_dir is not None:
+            path = base_dir / path
+        source = UrdfSource.read(path, base, tip)
+    robot = data.get("robot", Path(file).stem)
+    if not isinstance(robot, str) or not robot.strip():
+        raise SpecError("robot (the URDF chain's name) must be a non-empty string")
+    return {"urdf": source, "robot": robot}
+
+
 def _all_single_objective() -> tuple[AlgorithmEntry, ...]:
     from eosma.optim import algorithm_names
 
@@ -459,7 +517,8 @@ def builtin_spec(name: str) -> ExperimentSpec:
     """``scenario1`` (position) or ``scenario2`` (pose): every single-objective algorithm of
     the registry, 100 random targets, one run each, Table 3's budget, the paper's rule;
     ``scenario1-panda``, ``scenario2-iiwa14``, …: the same on a real arm, with the geodesic
-    rotation error (Eq. 30 scores some wrong rotations zero).
+    rotation error (Eq. 30 scores some wrong rotations zero); ``…-equal-nfev``: each of those
+    with ``budget = "nfev"``, N·T evaluations for every algorithm.
     ``mo-p1`` / ``mo-p2``: every multi-objective algorithm of the registry whose module
     imports (the others are skipped, with a note in ``notes``), the published-code variants
     of MOSMA (the paper's ref. 35) and MOALO (labels ``MOSMA-code``, ``MOALO-code``), and
@@ -485,22 +544,28 @@ def builtin_spec(name: str) -> ExperimentSpec:
                               targets=TargetSpec(count=None, pose=poses[name]),
                               runs=PAPER_MO_RUNS, archive_size=PAPER_ARCHIVE, metric="euler",
                               notes=tuple(notes))
-    scenario, _, robot = name.partition("-")
-    if name not in BUILTIN or scenario not in modes:
+    if name not in BUILTIN:
         raise SpecError(f"unknown built-in spec {name!r}; built-in: {', '.join(BUILTIN)}")
+    base, equal = (name.removesuffix(EQUAL_NFEV), True) if name.endswith(EQUAL_NFEV) else (
+        name, False)
+    scenario, _, robot = base.partition("-")
+    budget = "nfev" if equal else "iterations"
     if not robot:  # the paper's arm and its Eq. 30 metric
-        return ExperimentSpec(name=name, mode=modes[name], algorithms=_all_single_objective(),
-                              targets=TargetSpec(count=100), runs=1)
+        return ExperimentSpec(name=name, mode=modes[scenario], budget=budget,
+                              algorithms=_all_single_objective(), targets=TargetSpec(count=100),
+                              runs=1)
     return ExperimentSpec(name=name, robot=robot, mode=modes[scenario], metric="geodesic",
-                          algorithms=_all_single_objective(), targets=TargetSpec(count=100),
-                          runs=1)
+                          budget=budget, algorithms=_all_single_objective(),
+                          targets=TargetSpec(count=100), runs=1)
 
 
-# The paper's scenarios on its arm, the same on real arms (geodesic rotation error), and the
-# paper's multi-objective study
+# The paper's scenarios on its arm, the same on real arms (geodesic rotation error), each also
+# with equal evaluations per run (budget = "nfev"), and the paper's multi-objective study
 REAL_ARMS = ("panda", "iiwa14")
-BUILTIN = ("scenario1", "scenario2",
-           *(f"scenario{k}-{arm}" for arm in REAL_ARMS for k in (1, 2)), "mo-p1", "mo-p2")
+EQUAL_NFEV = "-equal-nfev"
+_SCENARIOS = ("scenario1", "scenario2",
+              *(f"scenario{k}-{arm}" for arm in REAL_ARMS for k in (1, 2)))
+BUILTIN = (*_SCENARIOS, *(f"{s}{EQUAL_NFEV}" for s in _SCENARIOS), "mo-p1", "mo-p2")
 CODE_VARIANTS = ("MOSMA", "MOALO")  # ``code_variant = 1``: the authors' MATLAB code
 
 
@@ -560,7 +625,7 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
             method = OWN_METHODS[entry.method.upper()]
             if entry.params:
                 raise SpecError(f"{entry.label}: {method.name} takes no parameter overrides")
-            if spec.metric != "geodesic":
+            if spec.metric != "geodesic" and spec.mode == "pose":
                 raise SpecError(f"{entry.label}: {method.name} refines the geodesic rotation "
                                 f"error; give the spec metric = \"geodesic\"")
             loaded[entry.label] = method
@@ -579,7 +644,13 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
             raise SpecError(f"{entry.label}: {algo.name} needs pop_size ≥ {algo.min_pop_size}, "
                             f"the spec has {spec.pop_size}")
         try:  # every value in its domain before any worker starts
-            algo.resolve(None, {"pop_size": spec.pop_size, "max_iter": spec.max_iter,
+            max_iter = spec.max_iter
+            if spec.max_nfev is not None:
+                from eosma.ik.paper_rule import equal_nfev_iterations
+
+                max_iter = equal_nfev_iterations(algo.name, spec.mode, spec.pop_size,
+                                                 spec.max_nfev, **entry.params)
+            algo.resolve(None, {"pop_size": spec.pop_size, "max_iter": max_iter,
                                 **entry.params})
             if spec.multiobjective:
                 algo.check("archive_size", spec.archive_size, ARCHIVE_SIZE)

@@ -31,8 +31,9 @@ from typing import Any
 import numpy as np
 
 from eosma.bench import fingerprint as fingerprints
+from eosma.bench.errors import BenchError
 from eosma.bench.lifetime import FolderLock, host_name, pid_alive
-from eosma.bench.spec import BenchError, ExperimentSpec
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.store_errors import check_file, not_a_store, translated
 
 FORMAT = "eosma-bench/1"

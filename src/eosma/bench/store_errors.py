@@ -15,7 +15,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
-from eosma.bench.spec import BenchError
+from eosma.bench.errors import BenchError
 
 F = TypeVar("F", bound=Callable[..., Any])
 _FULL = (errno.ENOSPC, getattr(errno, "EDQUOT", errno.ENOSPC))

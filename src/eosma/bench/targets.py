@@ -18,13 +18,15 @@ from pathlib import Path
 
 import numpy as np
 
+from eosma.bench.errors import SpecError
 from eosma.bench.seeds import targets_seed
-from eosma.bench.spec import ExperimentSpec, SpecError
+from eosma.bench.spec import ExperimentSpec
 
 
-def random_targets(robot: str, mode: str, count: int, seed: int) -> np.ndarray:
-    """``count`` targets: FK of joints drawn uniformly inside the limits from ``seed``'s
-    target stream. The first k targets do not depend on ``count``."""
+def random_targets(robot, mode: str, count: int, seed: int) -> np.ndarray:
+    """``count`` targets of ``robot`` (a built-in name or a Chain): FK of joints drawn
+    uniformly inside the limits from ``seed``'s target stream. The first k targets do not
+    depend on ``count``."""
     from eosma.kinematics import get_robot
 
     chain = get_robot(robot)
@@ -128,4 +130,4 @@ def make_targets(spec: ExperimentSpec) -> np.ndarray:
     if spec.targets.file is not None:
         return load_targets(spec.targets.file, spec.mode, spec.targets.count)
     seed = spec.seed if spec.targets.seed is None else spec.targets.seed
-    return random_targets(spec.robot, spec.mode, spec.targets.count, seed)
+    return random_targets(spec.chain(), spec.mode, spec.targets.count, seed)

@@ -14,15 +14,19 @@ from typing import Any
 
 import numpy as np
 
+from eosma.bench.arm import UrdfSource, experiment_chain
 from eosma.bench.seeds import int_seed, task_seed, task_spawn_key
 from eosma.ik.methods import get_ik_method
+from eosma.ik.paper_rule import equal_nfev_iterations
 from eosma.ik.problems import BIOBJECTIVE as MULTIOBJECTIVE
 
 
 @dataclass(frozen=True)
 class SolveSettings:
     """The settings every task of an experiment shares (``archive_size`` and the HV
-    reference point ``ref`` in bi-objective experiments only)."""
+    reference point ``ref`` in bi-objective experiments only; ``budget`` in single-objective
+    ones: ``"nfev"`` gives each metaheuristic run N·T evaluations); ``urdf``: the arm is that
+    URDF chain, named ``robot``."""
 
     robot: str
     mode: str
@@ -34,6 +38,11 @@ class SolveSettings:
     seed: int
     archive_size: int | None = None
     ref: tuple[float, float] | None = None
+    budget: str = "iterations"
+    urdf: UrdfSource | None = None
+
+    def chain(self):
+        return _chain(self.robot, self.urdf)
 
 
 @dataclass(frozen=True)
@@ -53,10 +62,8 @@ class Task:
 
 
 @lru_cache(maxsize=8)
-def _chain(robot: str):
-    from eosma.kinematics import get_robot
-
-    return get_robot(robot)
+def _chain(robot: str, urdf: UrdfSource | None):
+    return experiment_chain(robot, urdf)
 
 
 def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
@@ -64,7 +71,7 @@ def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
     one-off load is not part of any task."""
     from eosma.ik import solve_ik
 
-    chain = _chain(settings.robot)
+    chain = settings.chain()
     pose = chain.fk(0.5 * (chain.lower + chain.upper))
     if settings.mode == MULTIOBJECTIVE:
         from eosma.ik.pareto import pareto_ik
@@ -87,6 +94,21 @@ def _spec_settings(settings: SolveSettings, seed) -> dict[str, Any]:
     return {"mode": settings.mode, "seed": seed, "max_failures": settings.max_failures,
             "success_threshold": settings.success_threshold, "metric": settings.metric,
             "pop_size": settings.pop_size, "max_iter": settings.max_iter}
+
+
+def study_call(settings: SolveSettings, method: str, params: dict[str, float], seed
+               ) -> dict[str, Any]:
+    """The ``solve_ik`` keywords of one task of ``method``: the spec's settings it takes and
+    its parameter overrides; under ``budget = "nfev"`` a metaheuristic's run gets
+    ``max_nfev`` = N·T and the iterations that spend it
+    (:func:`~eosma.ik.paper_rule.equal_nfev_iterations`)."""
+    ik = get_ik_method(method)
+    shared = _spec_settings(settings, seed)
+    if settings.budget == "nfev" and "max_nfev" in ik.study_keywords:
+        shared["max_nfev"] = settings.pop_size * settings.max_iter
+        shared["max_iter"] = equal_nfev_iterations(ik.name, settings.mode, settings.pop_size,
+                                                   shared["max_nfev"], **params)
+    return ik.study_call(shared, params)
 
 
 def init_worker(settings: SolveSettings, methods: tuple[str, ...], parent_pid: int) -> None:
@@ -119,10 +141,9 @@ def run_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
     from eosma.ik import solve_ik
 
     seed = task_seed(settings.seed, task.label, task.target_index, task.run)
-    call = get_ik_method(task.method).study_call(_spec_settings(settings, seed),
-                                                 dict(task.params))
+    call = study_call(settings, task.method, dict(task.params), seed)
     t0 = time.perf_counter()
-    res = solve_ik(_chain(settings.robot), task.target, method=task.method, **call)
+    res = solve_ik(settings.chain(), task.target, method=task.method, **call)
     task_time = time.perf_counter() - t0
     return {
         "algorithm": task.label, "target": task.target_index, "run": task.run,
@@ -151,7 +172,7 @@ def run_pareto_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
 
     seed = int_seed(task_seed(settings.seed, task.label, task.target_index, task.run))
     t0 = time.perf_counter()
-    res = pareto_ik(_chain(settings.robot), task.target, method=task.method,
+    res = pareto_ik(settings.chain(), task.target, method=task.method,
                     metric=settings.metric, seed=seed, ref=settings.ref,
                     pop_size=settings.pop_size, max_iter=settings.max_iter,
                     archive_size=settings.archive_size, **dict(task.params))

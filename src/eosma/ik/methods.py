@@ -76,7 +76,7 @@ def _paper_method(algorithm: str) -> IKMethod:
                     keywords=_keywords(paper_rule.solve) + params,
                     takes_algorithm_params=True,
                     study_keywords=("mode", "seed", "max_failures", "success_threshold",
-                                    "metric", "pop_size", "max_iter"))
+                                    "metric", "pop_size", "max_iter", "max_nfev"))
 
 
 def get_ik_method(name: str) -> IKMethod:

@@ -4,6 +4,7 @@ stream until ``max_failures`` runs have failed)."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -52,6 +53,17 @@ def resolve(algorithm: str, mode: str, *, preset: str | None = None,
         overrides["pop_size"] = scenario["pop_size"] if pop_size is None else pop_size
         overrides["max_iter"] = scenario["max_iter"] if max_iter is None else max_iter
     return {"preset": preset, **spec.resolve(preset, overrides)}
+
+
+def equal_nfev_iterations(algorithm: str, mode: str, pop_size: int, max_nfev: int,
+                          **params: float) -> int:
+    """Iterations in which ``algorithm`` (with its settings for ``mode``, at ``pop_size``)
+    spends ``max_nfev`` evaluations, ⌈max_nfev / evaluations per iteration⌉: with that
+    ``max_iter`` and the cap ``max_nfev``, its schedule (t / max_t) runs to its end when the
+    budget stops the run (the equal-evaluations protocol of a study, ``budget = "nfev"``)."""
+    spec = get_algorithm(algorithm)
+    settings = resolve(spec.name, mode, pop_size=pop_size, max_iter=1, **params)
+    return max(1, math.ceil(max_nfev / spec.evaluations_per_iteration(pop_size, settings)))
 
 
 def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed=None,

@@ -110,11 +110,15 @@ class AlgorithmSpec:
             self.check(key, settings[key], domain)
         return settings
 
+    def evaluations_per_iteration(self, pop_size: int, params: Mapping[str, float]) -> float:
+        """Evaluations of one iteration (their mean over a run where they vary, an upper bound
+        where they are random): ``pop_size`` unless the algorithm says otherwise."""
+        return (float(pop_size) if self.evals_per_iter is None
+                else float(self.evals_per_iter(pop_size, params)))
+
     def budget(self, pop_size: int, max_iter: int, params: Mapping[str, float]) -> int:
         """Evaluations of a full run (an estimate where an algorithm's cost is random)."""
-        per_iter = pop_size if self.evals_per_iter is None else self.evals_per_iter(pop_size,
-                                                                                    params)
-        return round(per_iter * max_iter)
+        return round(self.evaluations_per_iteration(pop_size, params) * max_iter)
 
 
 @dataclass
