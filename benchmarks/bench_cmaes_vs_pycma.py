@@ -40,11 +40,11 @@ import cma
 import numpy as np
 
 from eosma.bench.targets import random_targets
-from eosma.ik.problems import ik_problem
+from eosma.ik.target import ik_problem
 from eosma.kinematics import get_robot
+from eosma.objectives import Problem
 from eosma.optim import minimize
 from eosma.optim.base import initial_population
-from eosma.problems import Problem
 
 SUCCESS = 1e-6
 FUNCTIONS = ("sphere", "rosenbrock", "rastrigin", "ackley")

@@ -19,7 +19,7 @@ from numba import njit
 
 from eosma import get_robot, solve_ik
 from eosma.ik import ik_problem
-from eosma.problems.compiled import evaluate
+from eosma.objectives.dispatch import evaluate
 
 PAPER = {  # Table 5 / Table 7, EOSMA column
     "position": {"worst": 7.85e-16, "mean": 2.64e-17, "best": 0.0, "std": 9.93e-17,

@@ -45,8 +45,8 @@ from scipy.stats import mannwhitneyu
 
 from eosma import get_robot, solve_ik
 from eosma.ik import ik_problem
+from eosma.objectives import Problem
 from eosma.optim import minimize
-from eosma.problems import Problem
 
 FUNCTIONS = {"sphere": 100.0, "rosenbrock": 2.048, "rastrigin": 5.12}
 DIM = 10

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from eosma.problems import Problem
+from eosma.objectives import Problem
 
 
 def recording(func, dim, bound):

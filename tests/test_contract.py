@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from eosma.bench.spec import importable_algorithms
+from eosma.objectives import Problem
 from eosma.optim import get_algorithm, minimize
-from eosma.problems import Problem
 
 ALGORITHMS = importable_algorithms(multiobjective=False)[0]
 

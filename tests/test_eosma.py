@@ -4,8 +4,8 @@ import sys
 import numpy as np
 import pytest
 
+from eosma.objectives import Problem
 from eosma.optim import algorithm_names, get_algorithm, minimize
-from eosma.problems import Problem
 
 
 def recording_sphere(dim=5, bound=10.0):
@@ -54,7 +54,7 @@ def test_same_seed_same_result_and_other_seed_differs():
 
 
 def test_same_seed_same_result_across_processes():
-    code = ("from eosma.optim import minimize; from eosma.problems import Problem;"
+    code = ("from eosma.optim import minimize; from eosma.objectives import Problem;"
             "r = minimize(Problem.test_function('rastrigin', 7), seed=7, pop_size=30, "
             "max_iter=100); print(repr(r.x.tolist()))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -7,8 +7,8 @@ equations (and its authors' code) and would break if one of them were implemente
 import numpy as np
 from helpers import recording
 
+from eosma.objectives import Problem
 from eosma.optim import minimize
-from eosma.problems import Problem
 
 
 def _runs(problem, method, seeds, **kw):

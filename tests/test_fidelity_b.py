@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import eosma
+from eosma.objectives import Problem
 from eosma.optim import minimize
-from eosma.problems import Problem
 
 
 def recorder(dim, bound):

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import eosma
+from eosma.objectives import Problem
 from eosma.optim import minimize
-from eosma.problems import Problem
 
 F1 = Problem.test_function("sphere", 30)
 F5 = Problem.test_function("rosenbrock", 30, shift=np.ones(30))

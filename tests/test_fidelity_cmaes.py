@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from helpers import recording
 
+from eosma.objectives import Problem
 from eosma.optim import minimize
 from eosma.optim.base import initial_population
 from eosma.optim.baselines._cma_ops import from_box, strategy, to_box
-from eosma.problems import Problem
 
 
 @pytest.mark.parametrize("lam, n", [(4, 2), (9, 7), (10, 10), (50, 7), (100, 7), (13, 30)])

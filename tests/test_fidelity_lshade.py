@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import eosma
+from eosma.objectives import Problem
 from eosma.optim import get_algorithm, minimize
 from eosma.optim._random import stream_state
 from eosma.optim.baselines._de_ops import archive_insert, archive_trim
@@ -23,7 +24,6 @@ from eosma.optim.baselines._shade_ops import (
     sample_memory,
     update_memories,
 )
-from eosma.problems import Problem
 
 
 def state(seed=0):

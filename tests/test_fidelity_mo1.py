@@ -8,6 +8,7 @@ checks run the authors' own demo settings on ZDT1/ZDT2 (5 variables, as in the M
 import numpy as np
 import pytest
 
+from eosma.objectives import Problem
 from eosma.optim._random import next_u64, rand, stream_state
 from eosma.optim.base import minimize_multi
 from eosma.optim.baselines._grid import (
@@ -21,7 +22,6 @@ from eosma.optim.baselines.moalo import shrink_ratio, walk_state, walk_tables
 from eosma.optim.baselines.moda import dragonfly_move, swarm_weights
 from eosma.optim.baselines.mogwo import select_leaders
 from eosma.optim.indicators import igd
-from eosma.problems import Problem
 
 
 def _state(seed):

@@ -5,6 +5,7 @@ ZDT2 within an order of magnitude of a uniform 100-point front."""
 import numpy as np
 import pytest
 
+from eosma.objectives import Problem
 from eosma.optim._random import rand, stream_state
 from eosma.optim.base import minimize_multi
 from eosma.optim.baselines.mompa import elite_from_archive, pareto_memory
@@ -13,7 +14,6 @@ from eosma.optim.baselines.mosma import archive_merge, food_index, nds_weights
 from eosma.optim.baselines.mssa import salp_chain_move
 from eosma.optim.indicators import igd
 from eosma.optim.pareto import nondominated_mask
-from eosma.problems import Problem
 
 
 def _state(seed=0):

@@ -5,6 +5,7 @@ convergence figures Deb et al. (2002) publish for NSGA-II."""
 import numpy as np
 import pytest
 
+from eosma.objectives import Problem
 from eosma.optim.base import minimize_multi
 from eosma.optim.baselines._nds import (
     crowding_by_front,
@@ -16,7 +17,6 @@ from eosma.optim.baselines._sbx import polynomial_mutation, sbx
 from eosma.optim.baselines.moead import neighbourhoods, tchebycheff, uniform_weights
 from eosma.optim.baselines.nsga2 import _survive
 from eosma.optim.indicators import hypervolume
-from eosma.problems import Problem
 
 ETA = 20.0
 

@@ -5,7 +5,7 @@ import pytest
 
 from eosma.ik.front_polish import MU_END, front_weights, polish_front, weighted_lm
 from eosma.ik.pareto import PAPER_POSES
-from eosma.ik.problems import as_target, ik_problem
+from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import get_robot
 from eosma.optim.moeosma import _update_pbest
 

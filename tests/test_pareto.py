@@ -6,7 +6,7 @@ from helpers import zdt1
 
 from eosma.cli import main
 from eosma.ik.pareto import PAPER_POSES, pareto_ik
-from eosma.ik.problems import ik_problem
+from eosma.ik.target import ik_problem
 from eosma.kinematics import get_robot
 from eosma.optim._random import stream_state
 from eosma.optim.base import minimize_multi

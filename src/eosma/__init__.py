@@ -16,8 +16,8 @@ from eosma.ik import (  # noqa: E402
     straight_line,
 )
 from eosma.kinematics import Chain, Pose, get_robot, robot_names  # noqa: E402
+from eosma.objectives import Problem  # noqa: E402
 from eosma.optim import algorithm_names, minimize  # noqa: E402
-from eosma.problems import Problem  # noqa: E402
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "PathResult", "Pose", "Problem",
            "algorithm_names",

@@ -26,8 +26,8 @@ def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
 def _algorithm_tasks() -> list[tuple[str, Callable[[], object]]]:
     from eosma.ik import solve_ik
     from eosma.ik.pareto import pareto_ik
+    from eosma.objectives import Problem
     from eosma.optim import algorithm_names, get_algorithm, minimize
-    from eosma.problems import Problem
 
     sphere = Problem.test_function("sphere", 3)
     tasks: list[tuple[str, Callable[[], object]]] = []

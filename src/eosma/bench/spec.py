@@ -57,8 +57,8 @@ from typing import Any
 
 from eosma.bench.arm import UrdfSource
 from eosma.bench.errors import SpecError
-from eosma.ik.problems import BIOBJECTIVE as MULTIOBJECTIVE
-from eosma.ik.problems import METRICS, MODES
+from eosma.objectives import BIOBJECTIVE as MULTIOBJECTIVE
+from eosma.objectives import METRICS, MODES
 
 # Table 3: scenario 1 (position) N = 50, 500 iterations; scenario 2 (pose) N = 100, 1000;
 # multi-objective: N = 100, 1000 iterations, archive 100, 20 runs

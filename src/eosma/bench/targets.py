@@ -36,7 +36,7 @@ def random_targets(robot, mode: str, count: int, seed: int) -> np.ndarray:
 
 
 def _as_target(values: np.ndarray, mode: str, where: str) -> np.ndarray:
-    from eosma.ik.problems import as_target
+    from eosma.ik.target import as_target
 
     if values.size == 16:
         values = values.reshape(4, 4)

@@ -18,7 +18,7 @@ from eosma.bench.arm import UrdfSource, experiment_chain
 from eosma.bench.seeds import int_seed, task_seed, task_spawn_key
 from eosma.ik.methods import get_ik_method
 from eosma.ik.paper_rule import equal_nfev_iterations
-from eosma.ik.problems import BIOBJECTIVE as MULTIOBJECTIVE
+from eosma.objectives import BIOBJECTIVE as MULTIOBJECTIVE
 
 
 @dataclass(frozen=True)

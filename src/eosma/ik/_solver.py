@@ -27,9 +27,9 @@ from numba import njit, prange, uint64
 
 from eosma._loops import copy_mat, copy_vec, distance, fill_vec
 from eosma.kinematics._kernels import euler_eq26, fk_jacobian
+from eosma.objectives.ik_kernel import IK_POSE_GEODESIC, IK_POSITION
 from eosma.optim._random import rand
 from eosma.optim.eosma import eosma_kernel
-from eosma.problems.compiled import IK_POSE_GEODESIC, IK_POSITION
 
 # Outcome codes (``stats[:, STATUS]``)
 FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACHED, BAD_TARGET = \
@@ -48,7 +48,7 @@ _LAMBDA_MAX = 1e6  # damping at which a run counts as stalled
 # parameters as Table 3 (z = 0.5, V = 1, GP = 0.5, SF ∈ [0.3, 0.6]).
 _EOSMA_PARAMS = np.array([0.5, 1.0, 2.0, 2.0, 1.0, 0.5, 0.3, 0.6])
 _EOSMA_PARAMS.setflags(write=False)
-# Its objective, Eq. 28: w1 = w2 = 0.5, no Eq. 31 penalty (the layout of ik.problems' params)
+# Its objective, Eq. 28: w1 = w2 = 0.5, no Eq. 31 penalty (the layout of objectives.ik' params)
 GLOBAL_WEIGHTS = np.array([0.5, 0.5, 0.0, 0.0, 0.0, 0.0])
 GLOBAL_WEIGHTS.setflags(write=False)
 
@@ -361,7 +361,7 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
     and ``q_ref`` are (n,) or empty, ``named`` (C, n), ``budget`` the int64 record indexed by
     ``B_*``, ``weights`` the global phase's Eq. 28 weights (:data:`GLOBAL_WEIGHTS`, read-only
     like ``targets``, so that its problem record has the type of a
-    :class:`~eosma.problems.Problem`'s and one compiled EOSMA serves both). The best attempt
+    :class:`~eosma.objectives.Problem`'s and one compiled EOSMA serves both). The best attempt
     is kept when none reaches ``tol``.
     """
     n = lb.shape[0]

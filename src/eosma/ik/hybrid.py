@@ -40,8 +40,8 @@ import numpy as np
 
 from eosma.checks import Param, real_array
 from eosma.ik import _solver
-from eosma.ik.problems import as_pose_rows, as_target, pose_matrix_problem
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
+from eosma.ik.target import as_pose_rows, as_target, pose_matrix_problem
 from eosma.kinematics import Chain
 
 NAME = "EOSMA-LM"
@@ -210,7 +210,7 @@ def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: f
 
 def _pose_row(target) -> tuple[np.ndarray, bool]:
     """One target as (1, K, 3, 4) pose rows and whether it carries a rotation (the checks of
-    :func:`~eosma.ik.problems.as_target`, without building a Target for a plain matrix)."""
+    :func:`~eosma.ik.target.as_target`, without building a Target for a plain matrix)."""
     if isinstance(target, np.ndarray) and target.shape == (4, 4) \
             and target.dtype == np.float64 and pose_matrix_problem(target) is None:
         return target[None, None, :3, :].copy(), True

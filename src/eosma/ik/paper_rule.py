@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 
 from eosma.checks import Param
-from eosma.ik.problems import as_target, ik_problem
 from eosma.ik.result import IKResult
+from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import Chain, euler_eq26, rotation_error
 from eosma.optim import OptimizeResult, get_algorithm, minimize
 

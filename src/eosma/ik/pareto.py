@@ -10,7 +10,7 @@ import numpy as np
 
 from eosma.ik.front_polish import front_weights, polish_front
 from eosma.ik.paper_rule import seed_sequence
-from eosma.ik.problems import as_target, ik_problem
+from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import Chain, get_robot
 from eosma.optim._random import stream_state
 from eosma.optim.base import minimize_multi

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from eosma.ik.problems import as_target
+from eosma.ik.target import as_target
 
 
 def straight_line(start, end, steps: int) -> np.ndarray:

@@ -8,8 +8,8 @@ import math
 import numpy as np
 from numba import njit
 
+from eosma.objectives.dispatch import evaluate, evaluate_multi
 from eosma.optim._random import rand, randn
-from eosma.problems.compiled import evaluate, evaluate_multi
 
 INT_MAX = np.iinfo(np.int64).max
 

@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 from eosma.checks import Param, real_array
+from eosma.objectives import Problem
 from eosma.optim._ops import INT_MAX
 from eosma.optim._random import stream_state
-from eosma.problems import Problem
 
 MAX_POP = 10**6  # population and archive rows: memory stays bounded
 MAX_ITER = 10**7  # a run keeps one best value per iteration (80 MB at most)
@@ -199,7 +199,7 @@ def minimize(
     x0: np.ndarray | None = None,
     **params: float,
 ) -> OptimizeResult:
-    """Minimise a single-objective :class:`~eosma.problems.Problem` with a registered algorithm.
+    """Minimise a single-objective :class:`~eosma.objectives.Problem` with a registered algorithm.
 
     ``preset`` picks a parameter set of the algorithm (for EOSMA: ``"scenario1"``,
     ``"scenario2"``); explicit keywords override it. ``target_fitness`` stops a run early.

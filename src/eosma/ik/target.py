@@ -1,11 +1,6 @@
-"""IK objectives of the paper as :class:`~eosma.problems.Problem` records.
-
-* ``position``: Eq. 29, f1 = ‖p − p0‖ (m).
-* ``pose``: Eq. 28, w1·f1 + w2·f2, with f2 the Eq. 30 Euler error (``metric="euler"``, the
-  paper's) or the geodesic rotation angle (``metric="geodesic"``).
-* ``biobjective``: (f1, f2) for the multi-objective algorithms.
-* ``penalty`` w > 0 adds Eq. 31's w·‖θ − θ_ref‖ to the single-objective forms.
-"""
+"""IK targets: a position, or a pose in any of its forms (4×4 matrix, six numbers with Eq. 26
+angles, a :class:`~eosma.kinematics.Pose`), checked and turned into the arrays the IK
+objectives (:mod:`eosma.objectives.ik`) and the solver take."""
 
 from __future__ import annotations
 
@@ -13,17 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eosma.checks import Param, real_array
+from eosma.checks import real_array
 from eosma.kinematics import Chain, euler_eq26, euler_to_matrix
 from eosma.kinematics._kernels import rotation_defect
 from eosma.kinematics.orientation import EQ26_BOUND, check_eq26, eq26_rotations
 from eosma.kinematics.pose import ROTATION_TOL, Pose
-from eosma.problems import Problem, compiled
-
-BIOBJECTIVE = "biobjective"  # the multi-objective mode: (f1, f2) for pareto_ik
-MODES = ("position", "pose", BIOBJECTIVE)
-METRICS = ("euler", "geodesic")
-_WEIGHT = Param(0.5, 0)  # w1, w2 and the Eq. 31 penalty: finite, ≥ 0
+from eosma.objectives import Problem, ik_objective
 
 
 @dataclass(frozen=True)
@@ -150,46 +140,10 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
     return rows, has_rotation, reasons
 
 
-def ik_problem(
-    chain: Chain,
-    target,
-    *,
-    mode: str = "pose",
-    metric: str = "euler",
-    w1: float = 0.5,
-    w2: float = 0.5,
-    penalty: float = 0.0,
-    q_ref: np.ndarray | None = None,
-) -> Problem:
-    """The IK fitness of ``target`` for ``chain`` as a compiled problem over the joint box."""
+def ik_problem(chain: Chain, target, **keywords) -> Problem:
+    """The IK fitness of ``target`` (any form :func:`as_target` takes) for ``chain``: the
+    compiled problem of :func:`eosma.objectives.ik_objective`, which takes the keywords
+    (``mode``, ``metric``, ``w1``, ``w2``, ``penalty``, ``q_ref``)."""
     tgt = as_target(target)
-    if mode not in MODES:
-        raise ValueError(f"unknown mode {mode!r}; choose from {', '.join(MODES)}")
-    if metric not in METRICS:
-        raise ValueError(f"unknown orientation metric {metric!r}; choose from "
-                         f"{', '.join(METRICS)}")
-    if mode != "position" and not tgt.has_orientation:
-        raise ValueError(f"mode {mode!r} needs an orientation: give 6 numbers or a 4×4 matrix")
-    w1, w2, penalty = (_WEIGHT.check(v, name) for name, v in (("w1", w1), ("w2", w2),
-                                                              ("penalty", penalty)))
-    if penalty > 0 and q_ref is None:
-        raise ValueError("the joint-change penalty (Eq. 31) needs q_ref, the current joints")
-    ref = np.zeros(chain.dof) if q_ref is None else chain.check_q(q_ref, name="q_ref", ndim=1)
-    kind = {
-        ("position", "euler"): compiled.IK_POSITION,
-        ("position", "geodesic"): compiled.IK_POSITION,
-        ("pose", "euler"): compiled.IK_POSE_EULER,
-        ("pose", "geodesic"): compiled.IK_POSE_GEODESIC,
-        ("biobjective", "euler"): compiled.IK_BI_EULER,
-        ("biobjective", "geodesic"): compiled.IK_BI_GEODESIC,
-    }[(mode, metric)]
-    euler = tgt.euler if tgt.euler is not None else np.zeros(3)
-    params = np.array([w1, w2, penalty, *euler], dtype=np.float64)
-    return Problem(
-        kind=kind, lower=chain.lower, upper=chain.upper,
-        n_obj=2 if mode == "biobjective" else 1,
-        frames=chain.frames, joint_types=chain.joint_types,
-        target=np.ascontiguousarray(tgt.matrix[:3, :]), params=params,
-        vec=np.ascontiguousarray(ref, dtype=np.float64),
-        name=f"{chain.name}:{mode}:{metric}",
-    )
+    return ik_objective(chain, tgt.matrix, tgt.euler, has_orientation=tgt.has_orientation,
+                        **keywords)

@@ -1,4 +1,5 @@
-"""Objectives as data: `Problem` wraps a compiled kind (IK, test function) or a Python callable."""
+"""The objective contract: a :class:`Problem` wraps a compiled kind (IK, test function) or a
+Python callable, and is what every optimizer of :mod:`eosma.optim` minimises."""
 
 from __future__ import annotations
 
@@ -10,7 +11,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eosma.checks import real_array
-from eosma.problems import compiled
+from eosma.objectives import dispatch
+from eosma.objectives.test_functions import DEFAULT_BOUNDS, TEST_FUNCTIONS
 
 _EMPTY_FRAMES = np.zeros((1, 3, 4))
 _EMPTY_INT = np.zeros(0, dtype=np.int64)
@@ -19,22 +21,15 @@ _EMPTY = np.zeros(0)
 _keys = itertools.count(1)
 _lock = threading.Lock()
 
-TEST_FUNCTIONS = {
-    "sphere": compiled.SPHERE,
-    "rastrigin": compiled.RASTRIGIN,
-    "rosenbrock": compiled.ROSENBROCK,
-    "ackley": compiled.ACKLEY,
-    "griewank": compiled.GRIEWANK,
-}
-
 
 @dataclass(frozen=True, eq=False)
 class Problem:
     """A box-bounded minimisation problem that compiled algorithms evaluate in batches.
 
-    ``kind`` selects a compiled objective (:mod:`eosma.problems.compiled`); ``n_obj`` is the
-    number of objectives. Use the constructors :meth:`from_callable`, :meth:`test_function`,
-    or :func:`eosma.ik.problems.ik_problem`.
+    ``kind`` selects a compiled objective (:mod:`eosma.objectives.dispatch`); ``n_obj`` is
+    the number of objectives. Use the constructors :meth:`from_callable`,
+    :meth:`test_function`, or :func:`eosma.objectives.ik_objective` (from a pose:
+    :func:`eosma.ik.ik_problem`).
     """
 
     kind: int
@@ -66,7 +61,7 @@ class Problem:
                 raise ValueError(f"problem field {attr} must have {ndim} dimensions")
             arr.setflags(write=False)
             object.__setattr__(self, attr, arr)
-        if self.kind == compiled.PYTHON and self.callback is None:
+        if self.kind == dispatch.PYTHON and self.callback is None:
             raise ValueError("a Python problem needs a callback")
 
     @property
@@ -79,7 +74,7 @@ class Problem:
         """A problem from a batch objective ``func(X: (P, D)) -> (P,)`` or ``(P, n_obj)``."""
         if not callable(func):
             raise TypeError("objective must be callable")
-        return cls(kind=compiled.PYTHON, lower=lower, upper=upper, n_obj=n_obj,
+        return cls(kind=dispatch.PYTHON, lower=lower, upper=upper, n_obj=n_obj,
                    callback=func, name=name or getattr(func, "__name__", "python"))
 
     @classmethod
@@ -91,9 +86,7 @@ class Problem:
         except KeyError:
             raise ValueError(f"unknown test function {name!r}; choose from "
                              f"{', '.join(TEST_FUNCTIONS)}") from None
-        default_bounds = {"sphere": 100.0, "rastrigin": 5.12, "rosenbrock": 30.0,
-                          "ackley": 32.0, "griewank": 600.0}
-        b = default_bounds[name] if bound is None else float(bound)
+        b = DEFAULT_BOUNDS[name] if bound is None else float(bound)
         vec = _EMPTY if shift is None else np.asarray(shift, dtype=np.float64).reshape(dim)
         return cls(kind=kind, lower=np.full(dim, -b), upper=np.full(dim, b), vec=vec, name=name)
 
@@ -114,10 +107,10 @@ class Problem:
         with self.bind() as rec:
             if self.n_obj == 1:
                 f = np.empty(X.shape[0])
-                compiled.evaluate(rec, X, f)
+                dispatch.evaluate(rec, X, f)
                 return f
             F = np.empty((X.shape[0], self.n_obj))
-            compiled.evaluate_multi(rec, X, F)
+            dispatch.evaluate_multi(rec, X, F)
             return F
 
 
@@ -130,13 +123,13 @@ class _Bound:
         if self.problem.callback is not None:
             with _lock:
                 self.key = next(_keys)
-                compiled._CALLBACKS[self.key] = self.problem.callback
+                dispatch._CALLBACKS[self.key] = self.problem.callback
         return self.problem.as_tuple(self.key)
 
     def __exit__(self, *exc) -> None:
         if self.key:
             with _lock:
-                compiled._CALLBACKS.pop(self.key, None)
+                dispatch._CALLBACKS.pop(self.key, None)
 
 
 def check_bounds(lower: np.ndarray, upper: np.ndarray) -> None:
@@ -159,5 +152,3 @@ def check_bounds(lower: np.ndarray, upper: np.ndarray) -> None:
                          f"not a finite number; bounds must be less than {np.finfo(float).max:.3g}"
                          f" apart")
 
-
-__all__ = ["TEST_FUNCTIONS", "Problem", "check_bounds"]

@@ -1,0 +1,78 @@
+"""Compiled objective dispatch: every algorithm evaluates a problem through this module.
+
+A problem is a plain tuple that numba can type and cache (see :class:`~eosma.objectives.Problem`)::
+
+    (kind, n_obj, frames, joint_types, target, params, vec, key)
+
+Algorithms call :func:`evaluate` (single objective) or :func:`evaluate_multi` on a whole
+population at once. Numba cannot cache a kernel that receives a function as an argument, so
+the objective is chosen by ``kind`` inside one compiled dispatcher instead; Python callables go
+through an object-mode callback (a few µs per population, nothing per individual).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, objmode
+
+from eosma.objectives.ik_kernel import (
+    IK_BI_EULER,
+    IK_BI_GEODESIC,
+    IK_POSE_EULER,
+    IK_POSE_GEODESIC,
+    IK_POSITION,
+    ik_batch,
+)
+from eosma.objectives.test_functions import test_function_value
+
+PYTHON = 0  # a Python callable, through an object-mode callback
+
+_CALLBACKS: dict[int, object] = {}
+
+
+def _python_objective(key: int, X: np.ndarray, F: np.ndarray) -> None:
+    """Run the registered Python objective ``key`` on X; NaN becomes +inf (never selected)."""
+    values = np.asarray(_CALLBACKS[key](X.copy()), dtype=np.float64)
+    if values.size != F.size:
+        raise ValueError(f"objective returned {values.size} values for {X.shape[0]} points; "
+                         f"expected shape {F.shape}")
+    values = values.reshape(F.shape)
+    F[...] = np.where(np.isnan(values), np.inf, values)
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate(problem, X, f):
+    """Single-objective values of every row of X (P, D) into f (P,)."""
+    kind = problem[0]
+    P = X.shape[0]
+    if kind == PYTHON:
+        key = problem[7]
+        F = f.reshape((P, 1))
+        with objmode():
+            _python_objective(key, X, F)
+        return
+    if kind == IK_POSITION or kind == IK_POSE_EULER or kind == IK_POSE_GEODESIC:
+        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], problem[6], X,
+                 f.reshape((P, 1)))
+        return
+    for i in range(P):
+        f[i] = test_function_value(kind, X[i], problem[6])
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_multi(problem, X, F):
+    """Objective vectors of every row of X (P, D) into F (P, M)."""
+    kind = problem[0]
+    P = X.shape[0]
+    if kind == PYTHON:
+        key = problem[7]
+        with objmode():
+            _python_objective(key, X, F)
+        return
+    if kind == IK_BI_EULER or kind == IK_BI_GEODESIC:
+        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], problem[6], X, F)
+        return
+    f = np.empty(P)
+    evaluate(problem, X, f)
+    for i in range(P):
+        F[i, 0] = f[i]
