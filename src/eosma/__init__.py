@@ -16,10 +16,10 @@ from eosma.ik import (  # noqa: E402
     straight_line,
 )
 from eosma.kinematics import Chain, Pose, get_robot, robot_names  # noqa: E402
-from eosma.optim import algorithm_names, minimize  # noqa: E402
+from eosma.optim import algorithm_names, minimize, register_algorithm  # noqa: E402
 from eosma.problems import Problem  # noqa: E402
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "PathResult", "Pose", "Problem",
            "algorithm_names",
-           "get_robot", "minimize", "robot_names", "solve_ik", "solve_ik_batch", "solve_path",
-           "straight_line"]
+           "get_robot", "minimize", "register_algorithm", "robot_names", "solve_ik",
+           "solve_ik_batch", "solve_path", "straight_line"]

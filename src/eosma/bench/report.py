@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Collection
 from pathlib import Path
 
 import numpy as np
@@ -49,6 +50,24 @@ def _paper_context(spec: ExperimentSpec) -> tuple[str | None, dict, str]:
     return caption, table, note
 
 
+PYTHON_MARK = "†"
+PYTHON_NOTE = (f"{PYTHON_MARK} Python ask/tell optimizer: its times are not comparable with the "
+               "compiled kernels'.")
+
+
+def _python_labels(spec: ExperimentSpec) -> set[str]:
+    """Labels of Python ask/tell algorithms, whose time cells get a †; one that cannot be
+    loaded now (a plugin not installed) stays unmarked."""
+    from eosma.optim.registry import is_compiled
+
+    return {a.label for a in spec.algorithms if is_compiled(a.method) is False}
+
+
+def _time(v: float | None, label: str, python: Collection[str]) -> str:
+    cell = fmt(v, "t")
+    return cell + PYTHON_MARK if label in python and cell != "—" else cell
+
+
 PROTOCOL_NOTE = (
     "the paper's: every algorithm gets the same population size N and iterations, not the "
     "same evaluations, so the evaluations per run differ by algorithm (EOSMA with q = 1, "
@@ -56,7 +75,8 @@ PROTOCOL_NOTE = (
     "see the Evaluations / run column.")
 
 
-def _results_table(table: list[AlgorithmStats], reference: str) -> list[str]:
+def _results_table(table: list[AlgorithmStats], reference: str,
+                   python: Collection[str] = ()) -> list[str]:
     lines = [f"| Algorithm | Tasks | Success | Worst | Mean | Best | Std | Median | "
              f"Evaluations / run | Mean time (s) | Median time (s) | p ({reference} vs) | "
              f"Friedman rank |", "|" + "---|" * 13]
@@ -65,12 +85,14 @@ def _results_table(table: list[AlgorithmStats], reference: str) -> list[str]:
         lines.append(
             f"| {s.algorithm} | {s.runs} | {fmt(s.success_rate, 'pct')} | {fmt(s.worst)} | "
             f"{fmt(s.mean)} | {fmt(s.best)} | {fmt(s.std)} | {fmt(s.median)} | {evals} | "
-            f"{fmt(s.mean_time_s, 't')} | {fmt(s.median_time_s, 't')} | "
+            f"{_time(s.mean_time_s, s.algorithm, python)} | "
+            f"{_time(s.median_time_s, s.algorithm, python)} | "
             f"{fmt(s.wilcoxon_p)} | {fmt(s.friedman_rank, 'r')} |")
     return lines
 
 
-def _paper_table(table: list[AlgorithmStats], paper: dict) -> list[str]:
+def _paper_table(table: list[AlgorithmStats], paper: dict,
+                 python: Collection[str] = ()) -> list[str]:
     head = ["Worst", "Mean", "Best", "Std", "Mean time (s)"]
     lines = ["| Algorithm | " + " | ".join(f"{h} ours | {h} paper" for h in head) + " |",
              "|" + "---|" * (1 + 2 * len(head))]
@@ -80,7 +102,9 @@ def _paper_table(table: list[AlgorithmStats], paper: dict) -> list[str]:
         cells = []
         for ours_key, paper_key in zip(ours_fields, PAPER_FIELDS, strict=True):
             kind = "t" if paper_key == "time_s" else "e"
-            cells += [fmt(getattr(s, ours_key), kind), fmt(p.get(paper_key), kind)]
+            ours = (_time(s.mean_time_s, s.algorithm, python) if paper_key == "time_s"
+                    else fmt(getattr(s, ours_key), kind))
+            cells += [ours, fmt(p.get(paper_key), kind)]
         lines.append(f"| {s.algorithm} | " + " | ".join(cells) + " |")
     return lines
 
@@ -138,6 +162,8 @@ def _figures(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: list[di
 def _markdown(spec: ExperimentSpec, n_rows: int, n_expected: int, table: list[AlgorithmStats],
               fr: Friedman, reference: str, sessions: list[dict], made: list[str]) -> str:
     caption, paper, paper_note = _paper_context(spec)
+    python = _python_labels(spec)
+    python_note = [PYTHON_NOTE, ""] if python & {s.algorithm for s in table} else []
     t = spec.targets
     source = (f"file {t.file}" if t.file else
               f"random (FK of uniform joints), seed {spec.seed if t.seed is None else t.seed}")
@@ -158,10 +184,10 @@ def _markdown(spec: ExperimentSpec, n_rows: int, n_expected: int, table: list[Al
           "targets (1 = best). Evaluations / run is the median over tasks of a task's "
           "evaluations divided by the runs it made.", "",
           f"Protocol: {PROTOCOL_NOTE}", "",
-          *_results_table(table, reference), ""]
+          *_results_table(table, reference, python), "", *python_note]
     if caption:
         md += [f"## Beside the paper ({caption})", "", paper_note, "",
-               *_paper_table(table, paper), ""]
+               *_paper_table(table, paper, python), "", *python_note]
     else:
         md += [paper_note, ""]
     md += ["## Friedman test", ""]

@@ -48,6 +48,7 @@ from typing import Any
 
 from eosma.ik.problems import BIOBJECTIVE as MULTIOBJECTIVE
 from eosma.ik.problems import METRICS, MODES
+from eosma.optim.registry import importable_algorithms
 
 # Table 3: scenario 1 (position) N = 50, 500 iterations; scenario 2 (pose) N = 100, 1000;
 # multi-objective: N = 100, 1000 iterations, archive 100, 20 runs
@@ -128,27 +129,6 @@ def canonical_algorithm(name: Any, multiobjective: bool = False) -> str:
         kind = "multi-objective" if multiobjective else "single-objective"
         raise SpecError(f"unknown algorithm {name!r}; available ({kind}): {', '.join(names)}")
     return found
-
-
-def importable_algorithms(multiobjective: bool) -> tuple[list[str], list[str]]:
-    """(names whose module imports, notes on those skipped) of the registry's single- or
-    multi-objective algorithms. A module that is missing (or fails to import) is skipped,
-    with a note (the contract tests take their algorithm lists from here too)."""
-    import importlib
-
-    from eosma.optim import algorithm_names
-    from eosma.optim.registry import _TABLE
-
-    names, notes = [], []
-    for name in algorithm_names(multiobjective=multiobjective):
-        try:
-            importlib.import_module(_TABLE[name][0])
-        except ImportError as exc:
-            notes.append(f"{name} skipped: its module {_TABLE[name][0]} cannot be imported "
-                         f"({type(exc).__name__}: {exc})")
-            continue
-        names.append(name)
-    return names, notes
 
 
 @dataclass(frozen=True)

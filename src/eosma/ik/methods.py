@@ -3,8 +3,9 @@ returns an :class:`~eosma.ik.result.IKResult` whose ``settings`` say what it ran
 
 * ``EOSMA-LM`` (the default, eosma's own): :mod:`eosma.ik.hybrid`.
 * ``MULTISTART-LM``: its local phase from random starts only, the gradient baseline.
-* every single-objective algorithm of :mod:`eosma.optim.registry` (``EOSMA``, ``DE``, …) run
-  by the paper's rule: :mod:`eosma.ik.paper_rule`.
+* every single-objective algorithm of :mod:`eosma.optim.registry` (``EOSMA``, ``DE``, …, and
+  those added by ``register_algorithm`` or an entry point) run by the paper's rule:
+  :mod:`eosma.ik.paper_rule`.
 """
 
 from __future__ import annotations
@@ -12,12 +13,13 @@ from __future__ import annotations
 import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cache, partial
+from functools import partial
 
 from eosma.ik import hybrid, paper_rule
 from eosma.ik.result import IKResult
 from eosma.kinematics import Chain
 from eosma.optim import algorithm_names, get_algorithm
+from eosma.optim.registry import Algorithm
 
 DEFAULT = hybrid.NAME
 
@@ -67,9 +69,20 @@ MULTISTART = IKMethod(
 OWN_METHODS = {m.name: m for m in (HYBRID, MULTISTART)}  # eosma's own: no algorithm params
 
 
-@cache
+_paper_methods: dict[str, tuple[Algorithm, IKMethod]] = {}  # name → (its spec, the method)
+
+
 def _paper_method(algorithm: str) -> IKMethod:
+    """The IK method of ``algorithm``, remade when the registry holds another spec under that
+    name (``register_algorithm(..., replace=True)``)."""
     spec = get_algorithm(algorithm)
+    cached = _paper_methods.get(algorithm)
+    if cached is None or cached[0] is not spec:
+        _paper_methods[algorithm] = (spec, _make_paper_method(spec))
+    return _paper_methods[algorithm][1]
+
+
+def _make_paper_method(spec: Algorithm) -> IKMethod:
     params = tuple(spec.params)
     return IKMethod(name=spec.name, summary=f"{spec.name} by the paper's rule ({spec.citation})",
                     solve=partial(paper_rule.solve, algorithm=spec.name),

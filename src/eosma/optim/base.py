@@ -75,6 +75,12 @@ class AlgorithmSpec:
             self.resolve(preset, {})
 
     @property
+    def compiled(self) -> bool:
+        """Whether the kernel is numba-compiled (its times compare with the built-ins'); an
+        ask/tell optimizer (:mod:`eosma.optim.ask_tell`) is not."""
+        return hasattr(self.kernel, "signatures")
+
+    @property
     def pop_domain(self) -> Param:
         """pop_size: at least ``min_pop_size``, at most ``MAX_POP``."""
         return Param(self.pop_size, self.min_pop_size, MAX_POP, integer=True)
@@ -195,7 +201,8 @@ def minimize(
     x0: np.ndarray | None = None,
     **params: float,
 ) -> OptimizeResult:
-    """Minimise a single-objective :class:`~eosma.problems.Problem` with a registered algorithm.
+    """Minimise a single-objective :class:`~eosma.problems.Problem` with a registered algorithm
+    (a compiled kernel, or a Python ask/tell optimizer: :mod:`eosma.optim.ask_tell`).
 
     ``preset`` picks a parameter set of the algorithm (for EOSMA: ``"scenario1"``,
     ``"scenario2"``); explicit keywords override it. ``target_fitness`` stops a run early.
@@ -212,14 +219,23 @@ def minimize(
     budget = INT_MAX if max_nfev is None else spec.check("max_nfev", max_nfev, MAX_NFEV)
     target = (-np.inf if target_fitness is None
               else spec.check("target_fitness", target_fitness, TARGET))
-    values = param_vector(spec, settings)
     rng = as_generator(seed)
-    X0 = initial_population(rng, problem, n, x0)
-    _warm_up(spec, problem)
-    t0 = time.perf_counter()
-    with problem.bind() as rec:
-        x, fun, nfev, nit, history = spec.kernel(rec, problem.lower, problem.upper, X0, iters,
-                                                 budget, target, stream_state(rng), values)
+    if isinstance(spec, AlgorithmSpec):
+        values = param_vector(spec, settings)
+        X0 = initial_population(rng, problem, n, x0)
+        _warm_up(spec, problem)
+        t0 = time.perf_counter()
+        with problem.bind() as rec:
+            x, fun, nfev, nit, history = spec.kernel(rec, problem.lower, problem.upper, X0,
+                                                     iters, budget, target, stream_state(rng),
+                                                     values)
+    else:  # a Python ask/tell optimizer (eosma.optim.ask_tell)
+        from eosma.optim.ask_tell import run_ask_tell
+
+        if x0 is not None:
+            raise ValueError(f"{spec.name} is an ask/tell optimizer, which takes no x0")
+        t0 = time.perf_counter()
+        x, fun, nfev, nit, history = run_ask_tell(spec, problem, rng, settings, budget, target)
     elapsed = time.perf_counter() - t0
     fun = float(fun)
     if fun <= target:

@@ -1,11 +1,19 @@
-"""Name → algorithm registry. One explicit table; modules load on first use, not at import."""
+"""Name → algorithm registry: one explicit table of built-ins (their modules load on first use,
+not at import), the algorithms added by :func:`register_algorithm`, and those that installed
+packages declare as ``eosma.algorithms`` entry points (name = the algorithm's name, value
+``module:attr`` an :class:`AlgorithmSpec` or :class:`AskTellAlgorithm`), found the first time
+the registry is listed or a name is not a built-in."""
 
 from __future__ import annotations
 
 import importlib
+import importlib.metadata
+import re
+import warnings
 from dataclasses import replace
 
 from eosma.checks import Param
+from eosma.optim.ask_tell import AskTellAlgorithm
 from eosma.optim.base import ARCHIVE_SIZE, MAX_ITER_PARAM, MAX_NFEV, TARGET, AlgorithmSpec
 
 # name: (module, attribute, multi-objective?)
@@ -32,30 +40,174 @@ _TABLE: dict[str, tuple[str, str, bool]] = {
     )},
 }
 
-_loaded: dict[str, AlgorithmSpec] = {}
+# eosma's own IK methods (eosma.ik.methods, eosma.ik.pareto): their names are taken too
+_RESERVED = ("EOSMA-LM", "MULTISTART-LM", "MOEOSMA-LM")
+ENTRY_POINT_GROUP = "eosma.algorithms"
+_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+/-]*")
+
+Algorithm = AlgorithmSpec | AskTellAlgorithm
+
+_loaded: dict[str, Algorithm] = {}
+_registered: dict[str, Algorithm] = {}  # register_algorithm, then the entry points'
+_plugins: dict[str, Algorithm] | None = None  # entry points, found on first need
+_plugin_errors: dict[str, str] = {}  # entry-point name → why it did not load
+
+
+class AlgorithmLoadError(ImportError):
+    """An algorithm that is installed (an entry point) but cannot be loaded."""
+
+
+def _check_name(name: object) -> str:
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
+        raise ValueError(f"an algorithm's name must be letters, digits and _ . + - / (starting "
+                         f"with a letter or digit), got {name!r}")
+    if name.upper() in {n.upper() for n in (*_TABLE, *_RESERVED)}:
+        raise ValueError(f"{name} is the name of a built-in method of eosma, which cannot be "
+                         "replaced; choose another name")
+    return name
+
+
+def _check_algorithm(spec: object) -> Algorithm:
+    """``spec`` if it is a well-formed AlgorithmSpec or AskTellAlgorithm, else a clear error."""
+    if not isinstance(spec, AlgorithmSpec | AskTellAlgorithm):
+        raise TypeError("an algorithm must be an eosma.optim.AlgorithmSpec (a compiled kernel) "
+                        "or an eosma.optim.ask_tell.AskTellAlgorithm (a Python optimizer), got "
+                        f"{type(spec).__name__}")
+    _check_name(spec.name)
+    if isinstance(spec, AlgorithmSpec) and not callable(spec.kernel):
+        raise TypeError(f"{spec.name}: kernel must be a (numba-compiled) function, got "
+                        f"{type(spec.kernel).__name__}")
+    for key, domain in spec.domains.items():
+        if not isinstance(domain, Param):
+            raise TypeError(f"{spec.name}: parameter {key!r} needs an eosma.checks.Param "
+                            f"(default and domain), got {domain!r}")
+    try:  # every default (pop_size, max_iter, parameters) inside its domain
+        spec.resolve(None, {})
+    except (TypeError, ValueError) as exc:
+        raise type(exc)(f"{spec.name}: {exc}; give every parameter a default in its "
+                        "domain") from None
+    return spec
+
+
+def register_algorithm(spec: Algorithm, *, replace: bool = False) -> None:
+    """Add ``spec`` (an :class:`AlgorithmSpec` or an :class:`AskTellAlgorithm`) to the registry
+    under ``spec.name``, for ``minimize``, ``minimize_multi``, ``solve_ik(method=...)``,
+    ``pareto_ik`` and study specs. Built-in names (case-insensitive) are refused; a name
+    already registered (or installed by an entry point) is replaced only with ``replace``."""
+    if not isinstance(replace, bool):
+        raise TypeError(f"replace must be True or False, got {replace!r}")
+    spec = _check_algorithm(spec)
+    taken = {n.upper(): n for n in (*_registered, *_discover())}.get(spec.name.upper())
+    if taken is not None and not replace:
+        raise ValueError(f"an algorithm {taken} is already registered; pass replace=True to "
+                         "replace it")
+    if taken is not None:
+        _registered.pop(taken, None)
+        assert _plugins is not None
+        _plugins.pop(taken, None)
+    _registered[spec.name] = spec
+
+
+def _load_entry_point(ep: importlib.metadata.EntryPoint) -> Algorithm:
+    name = _check_name(ep.name)
+    spec = _check_algorithm(ep.load())
+    if spec.name.upper() != name.upper():
+        raise ValueError(f"the entry point is named {name} but its algorithm {spec.name}; "
+                         "give both one name")
+    return spec
+
+
+def _discover() -> dict[str, Algorithm]:
+    """The algorithms of the ``eosma.algorithms`` entry points, loaded once; one that fails
+    is left out with a warning (and its reason kept for :func:`get_algorithm`)."""
+    global _plugins
+    if _plugins is not None:
+        return _plugins
+    _plugins = {}
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        package = ep.dist.name if ep.dist is not None else "an unknown package"
+        try:
+            spec = _load_entry_point(ep)
+            if spec.name.upper() in {n.upper() for n in (*_plugins, *_registered)}:
+                raise ValueError(f"another algorithm is already called {spec.name}")
+        except Exception as exc:  # a broken plugin must not break eosma
+            why = f"{type(exc).__name__}: {exc}"
+            _plugin_errors[ep.name] = (f"the {ENTRY_POINT_GROUP} entry point {ep.name} "
+                                       f"({ep.value}) of package {package} failed to load: {why}")
+            warnings.warn(f"eosma: skipping algorithm {ep.name} of package {package}: {why}",
+                          RuntimeWarning, stacklevel=2)
+            continue
+        _plugins[spec.name] = spec
+    return _plugins
+
+
+def _extras() -> dict[str, Algorithm]:
+    """Registered and entry-point algorithms, by name."""
+    return {**_discover(), **_registered}
 
 
 def algorithm_names(*, multiobjective: bool | None = None) -> list[str]:
-    """Registered names, optionally only single- or only multi-objective ones."""
-    return [n for n, (_, _, mo) in _TABLE.items() if multiobjective is None or mo ==
-            multiobjective]
+    """Registered names (built-ins, then :func:`register_algorithm`'s and the entry points'),
+    optionally only single- or only multi-objective ones."""
+    kinds = {**{n: mo for n, (_, _, mo) in _TABLE.items()},
+             **{n: s.multiobjective for n, s in _extras().items()}}
+    return [n for n, mo in kinds.items() if multiobjective is None or mo == multiobjective]
 
 
-def get_algorithm(name: str) -> AlgorithmSpec:
+def get_algorithm(name: str) -> Algorithm:
     """The algorithm registered under ``name`` (case-insensitive)."""
     if not isinstance(name, str):
         raise TypeError(f"method must be a name, got {type(name).__name__}")
     canonical = {n.upper(): n for n in _TABLE}.get(name.upper())
     if canonical is None:
-        raise ValueError(f"unknown algorithm {name!r}; available: {', '.join(_TABLE)}")
+        extras = _extras()
+        found = {n.upper(): n for n in extras}.get(name.upper())
+        if found is not None:
+            return extras[found]
+        broken = {n.upper(): why for n, why in _plugin_errors.items()}.get(name.upper())
+        if broken is not None:
+            raise AlgorithmLoadError(f"algorithm {name} is installed but cannot be used: "
+                                     f"{broken}; fix or uninstall that package")
+        raise ValueError(f"unknown algorithm {name!r}; available: "
+                         f"{', '.join(algorithm_names())}")
     if canonical not in _loaded:
         module, attr, _ = _TABLE[canonical]
         _loaded[canonical] = getattr(importlib.import_module(module), attr)
     return _loaded[canonical]
 
 
+def is_compiled(name: str) -> bool | None:
+    """Whether algorithm ``name`` runs as a compiled kernel (False: a Python ask/tell
+    optimizer, whose times are not comparable); None when it cannot be loaded here."""
+    if name.upper() in {n.upper() for n in _TABLE}:
+        return True
+    try:
+        return get_algorithm(name).compiled
+    except (ImportError, ValueError):
+        return None
+
+
+def importable_algorithms(multiobjective: bool) -> tuple[list[str], list[str]]:
+    """(names whose module imports, notes on those skipped) of the registry's single- or
+    multi-objective algorithms, the registered and entry-point ones included. A module that
+    is missing (or fails to import), or an entry point that fails to load, is skipped with a
+    note (the contract tests take their algorithm lists from here too)."""
+    names, notes = [], []
+    for name in algorithm_names(multiobjective=multiobjective):
+        if name in _TABLE:
+            try:
+                importlib.import_module(_TABLE[name][0])
+            except ImportError as exc:
+                notes.append(f"{name} skipped: its module {_TABLE[name][0]} cannot be imported "
+                             f"({type(exc).__name__}: {exc})")
+                continue
+        names.append(name)
+    notes += [f"{name} skipped: {why}" for name, why in _plugin_errors.items()]
+    return names, notes
+
+
 def parameter_table() -> str:
-    """``docs/parameters.md``: every registered algorithm's parameters with their defaults and
+    """``docs/parameters.md``: every built-in algorithm's parameters with their defaults and
     domains, as :meth:`AlgorithmSpec.resolve` checks them (generated, so the docs cannot drift
     from the code)."""
     def row(algo: str, name: str, p: Param) -> str:
@@ -63,7 +215,7 @@ def parameter_table() -> str:
         kind = "integer" if p.integer else "real"
         return f"| {algo} | `{name}` | {default} | {kind} {p.interval} | {p.note} |"
 
-    specs = [get_algorithm(name) for name in algorithm_names()]
+    specs = [get_algorithm(name) for name in _TABLE]  # eosma's own: the docs are stable
     iters = {spec.max_iter for spec in specs}
     lines = ["# Algorithm parameters", "",
              "Generated by `eosma.optim.parameter_table()`; regenerate with",
