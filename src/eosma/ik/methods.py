@@ -19,7 +19,7 @@ from eosma.ik import hybrid, paper_rule
 from eosma.ik.result import IKResult
 from eosma.kinematics import Chain
 from eosma.optim import algorithm_names, get_algorithm
-from eosma.optim.registry import Algorithm
+from eosma.optim.registry import Algorithm, raise_if_broken
 
 DEFAULT = hybrid.NAME
 
@@ -104,6 +104,7 @@ def get_ik_method(name: str) -> IKMethod:
         raise ValueError(f"{name} is multi-objective; use eosma.ik.pareto.pareto_ik")
     canonical = {n.upper(): n for n in algorithm_names(multiobjective=False)}.get(key)
     if canonical is None:
+        raise_if_broken(name)  # an installed plugin that failed to load says why
         raise ValueError(f"unknown IK method {name!r}; methods: {', '.join(ik_method_names())}")
     return _paper_method(canonical)
 

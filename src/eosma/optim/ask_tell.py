@@ -73,10 +73,6 @@ class AskTellAlgorithm:
             raise TypeError(f"{self.name}: make must be a callable "
                             "make(dim, lower, upper, rng, pop_size, max_iter, **params) that "
                             f"returns an optimizer with ask() and tell(X, f), got {self.make!r}")
-        for key, domain in dict(self.domains).items():
-            if not isinstance(domain, Param):
-                raise TypeError(f"{self.name}: parameter {key!r} needs an eosma.checks.Param "
-                                f"(default and domain), got {domain!r}")
         AlgorithmSpec.__post_init__(self)  # type: ignore[arg-type]
 
     @property

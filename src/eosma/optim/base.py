@@ -68,6 +68,10 @@ class AlgorithmSpec:
     params: Mapping[str, float] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        for key, domain in dict(self.domains).items():
+            if not isinstance(domain, Param):
+                raise TypeError(f"{self.name}: parameter {key!r} needs an eosma.checks.Param "
+                                f"(default and domain), got {domain!r}")
         object.__setattr__(self, "domains", MappingProxyType(dict(self.domains)))
         object.__setattr__(self, "params", MappingProxyType(
             {k: p.default for k, p in self.domains.items()}))

@@ -77,10 +77,6 @@ def _check_algorithm(spec: object) -> Algorithm:
     if isinstance(spec, AlgorithmSpec) and not callable(spec.kernel):
         raise TypeError(f"{spec.name}: kernel must be a (numba-compiled) function, got "
                         f"{type(spec.kernel).__name__}")
-    for key, domain in spec.domains.items():
-        if not isinstance(domain, Param):
-            raise TypeError(f"{spec.name}: parameter {key!r} needs an eosma.checks.Param "
-                            f"(default and domain), got {domain!r}")
     try:  # every default (pop_size, max_iter, parameters) inside its domain
         spec.resolve(None, {})
     except (TypeError, ValueError) as exc:
@@ -164,16 +160,23 @@ def get_algorithm(name: str) -> Algorithm:
         found = {n.upper(): n for n in extras}.get(name.upper())
         if found is not None:
             return extras[found]
-        broken = {n.upper(): why for n, why in _plugin_errors.items()}.get(name.upper())
-        if broken is not None:
-            raise AlgorithmLoadError(f"algorithm {name} is installed but cannot be used: "
-                                     f"{broken}; fix or uninstall that package")
+        raise_if_broken(name)
         raise ValueError(f"unknown algorithm {name!r}; available: "
                          f"{', '.join(algorithm_names())}")
     if canonical not in _loaded:
         module, attr, _ = _TABLE[canonical]
         _loaded[canonical] = getattr(importlib.import_module(module), attr)
     return _loaded[canonical]
+
+
+def raise_if_broken(name: str) -> None:
+    """An :class:`AlgorithmLoadError` saying why, when ``name`` is an installed entry point
+    that failed to load."""
+    _discover()
+    broken = {n.upper(): n for n in _plugin_errors}.get(name.upper())
+    if broken is not None:
+        raise AlgorithmLoadError(f"algorithm {broken} is installed but cannot be used: "
+                                 f"{_plugin_errors[broken]}; fix or uninstall that package")
 
 
 def is_compiled(name: str) -> bool | None:
