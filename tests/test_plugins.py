@@ -23,7 +23,7 @@ from eosma.bench import report
 from eosma.bench.spec import AlgorithmEntry
 from eosma.ik import methods
 from eosma.ik.methods import get_ik_method
-from eosma.ik.pareto import pareto_ik
+from eosma.ik.pareto import HYBRID, pareto_ik
 from eosma.optim import (
     AlgorithmSpec,
     AskTellAlgorithm,
@@ -217,6 +217,10 @@ def test_names_of_builtins_and_replacement():
     assert get_algorithm("Mine") is third and get_ik_method("mine").name == "MINE"
     with pytest.raises(ValueError, match="no parameter 'radius'"):
         eosma.solve_ik("paper7dof", POSITION, method="mine", seed=0, radius=0.5)
+
+
+def test_reserved_names_are_the_ik_methods():
+    assert (*methods.OWN_METHODS, HYBRID) == registry._RESERVED
 
 
 def test_bad_registrations():

@@ -23,7 +23,9 @@ draw. Rules every kernel keeps:
 * points are repaired into [lb, ub] before they are evaluated, by the source algorithm's own
   rule (clipping, midpoint, redraw: see ``_ops``).
 
-:func:`minimize` is the one Python entry point around them.
+:func:`minimize` is the one Python entry point around them; it also runs the plain-Python
+ask/tell optimizers of :mod:`eosma.optim.ask_tell` under the same rules (not compiled, so
+their times are not comparable). ``docs/extending.md`` shows how to add either kind.
 """
 
 from __future__ import annotations

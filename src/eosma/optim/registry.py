@@ -9,6 +9,7 @@ from __future__ import annotations
 import importlib
 import importlib.metadata
 import re
+import threading
 import warnings
 from dataclasses import replace
 
@@ -48,9 +49,10 @@ _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+/-]*")
 Algorithm = AlgorithmSpec | AskTellAlgorithm
 
 _loaded: dict[str, Algorithm] = {}
-_registered: dict[str, Algorithm] = {}  # register_algorithm, then the entry points'
+_registered: dict[str, Algorithm] = {}  # by register_algorithm
 _plugins: dict[str, Algorithm] | None = None  # entry points, found on first need
 _plugin_errors: dict[str, str] = {}  # entry-point name → why it did not load
+_lock = threading.RLock()  # one discovery, one registration at a time
 
 
 class AlgorithmLoadError(ImportError):
@@ -93,15 +95,16 @@ def register_algorithm(spec: Algorithm, *, replace: bool = False) -> None:
     if not isinstance(replace, bool):
         raise TypeError(f"replace must be True or False, got {replace!r}")
     spec = _check_algorithm(spec)
-    taken = {n.upper(): n for n in (*_registered, *_discover())}.get(spec.name.upper())
-    if taken is not None and not replace:
-        raise ValueError(f"an algorithm {taken} is already registered; pass replace=True to "
-                         "replace it")
-    if taken is not None:
-        _registered.pop(taken, None)
-        assert _plugins is not None
-        _plugins.pop(taken, None)
-    _registered[spec.name] = spec
+    with _lock:
+        plugins = _discover()
+        taken = {n.upper(): n for n in (*_registered, *plugins)}.get(spec.name.upper())
+        if taken is not None and not replace:
+            raise ValueError(f"an algorithm {taken} is already registered; pass replace=True "
+                             "to replace it")
+        if taken is not None:
+            _registered.pop(taken, None)
+            plugins.pop(taken, None)
+        _registered[spec.name] = spec
 
 
 def _load_entry_point(ep: importlib.metadata.EntryPoint) -> Algorithm:
@@ -117,24 +120,27 @@ def _discover() -> dict[str, Algorithm]:
     """The algorithms of the ``eosma.algorithms`` entry points, loaded once; one that fails
     is left out with a warning (and its reason kept for :func:`get_algorithm`)."""
     global _plugins
-    if _plugins is not None:
+    with _lock:
+        if _plugins is not None:
+            return _plugins
+        found: dict[str, Algorithm] = {}
+        for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+            package = ep.dist.name if ep.dist is not None else "an unknown package"
+            try:
+                spec = _load_entry_point(ep)
+                if spec.name.upper() in {n.upper() for n in (*found, *_registered)}:
+                    raise ValueError(f"another algorithm is already called {spec.name}")
+            except Exception as exc:  # a broken plugin must not break eosma
+                why = f"{type(exc).__name__}: {exc}"
+                _plugin_errors[ep.name] = (f"the {ENTRY_POINT_GROUP} entry point {ep.name} "
+                                           f"({ep.value}) of package {package} failed to load: "
+                                           f"{why}")
+                warnings.warn(f"eosma: skipping algorithm {ep.name} of package {package}: "
+                              f"{why}", RuntimeWarning, stacklevel=2)
+                continue
+            found[spec.name] = spec
+        _plugins = found
         return _plugins
-    _plugins = {}
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        package = ep.dist.name if ep.dist is not None else "an unknown package"
-        try:
-            spec = _load_entry_point(ep)
-            if spec.name.upper() in {n.upper() for n in (*_plugins, *_registered)}:
-                raise ValueError(f"another algorithm is already called {spec.name}")
-        except Exception as exc:  # a broken plugin must not break eosma
-            why = f"{type(exc).__name__}: {exc}"
-            _plugin_errors[ep.name] = (f"the {ENTRY_POINT_GROUP} entry point {ep.name} "
-                                       f"({ep.value}) of package {package} failed to load: {why}")
-            warnings.warn(f"eosma: skipping algorithm {ep.name} of package {package}: {why}",
-                          RuntimeWarning, stacklevel=2)
-            continue
-        _plugins[spec.name] = spec
-    return _plugins
 
 
 def _extras() -> dict[str, Algorithm]:
