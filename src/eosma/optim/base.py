@@ -23,7 +23,9 @@ draw. Rules every kernel keeps:
 * points are repaired into [lb, ub] before they are evaluated, by the source algorithm's own
   rule (clipping, midpoint, redraw: see ``_ops``).
 
-:func:`minimize` is the one Python entry point around them.
+:func:`minimize` is the one Python entry point around them; it also runs the plain-Python
+ask/tell optimizers of :mod:`eosma.optim.ask_tell` under the same rules (not compiled, so
+their times are not comparable). ``docs/extending.md`` shows how to add either kind.
 """
 
 from __future__ import annotations
@@ -68,11 +70,21 @@ class AlgorithmSpec:
     params: Mapping[str, float] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        for key, domain in dict(self.domains).items():
+            if not isinstance(domain, Param):
+                raise TypeError(f"{self.name}: parameter {key!r} needs an eosma.checks.Param "
+                                f"(default and domain), got {domain!r}")
         object.__setattr__(self, "domains", MappingProxyType(dict(self.domains)))
         object.__setattr__(self, "params", MappingProxyType(
             {k: p.default for k, p in self.domains.items()}))
         for preset in self.presets:
             self.resolve(preset, {})
+
+    @property
+    def compiled(self) -> bool:
+        """Whether the kernel is numba-compiled (its times compare with the built-ins'); an
+        ask/tell optimizer (:mod:`eosma.optim.ask_tell`) is not."""
+        return hasattr(self.kernel, "signatures")
 
     @property
     def pop_domain(self) -> Param:
@@ -199,7 +211,8 @@ def minimize(
     x0: np.ndarray | None = None,
     **params: float,
 ) -> OptimizeResult:
-    """Minimise a single-objective :class:`~eosma.objectives.Problem` with a registered algorithm.
+    """Minimise a single-objective :class:`~eosma.objectives.Problem` with a registered algorithm
+    (a compiled kernel, or a Python ask/tell optimizer: :mod:`eosma.optim.ask_tell`).
 
     ``preset`` picks a parameter set of the algorithm (for EOSMA: ``"scenario1"``,
     ``"scenario2"``); explicit keywords override it. ``target_fitness`` stops a run early.
@@ -216,14 +229,23 @@ def minimize(
     budget = INT_MAX if max_nfev is None else spec.check("max_nfev", max_nfev, MAX_NFEV)
     target = (-np.inf if target_fitness is None
               else spec.check("target_fitness", target_fitness, TARGET))
-    values = param_vector(spec, settings)
     rng = as_generator(seed)
-    X0 = initial_population(rng, problem, n, x0)
-    _warm_up(spec, problem)
-    t0 = time.perf_counter()
-    with problem.bind() as rec:
-        x, fun, nfev, nit, history = spec.kernel(rec, problem.lower, problem.upper, X0, iters,
-                                                 budget, target, stream_state(rng), values)
+    if isinstance(spec, AlgorithmSpec):
+        values = param_vector(spec, settings)
+        X0 = initial_population(rng, problem, n, x0)
+        _warm_up(spec, problem)
+        t0 = time.perf_counter()
+        with problem.bind() as rec:
+            x, fun, nfev, nit, history = spec.kernel(rec, problem.lower, problem.upper, X0,
+                                                     iters, budget, target, stream_state(rng),
+                                                     values)
+    else:  # a Python ask/tell optimizer (eosma.optim.ask_tell)
+        from eosma.optim.ask_tell import run_ask_tell
+
+        if x0 is not None:
+            raise ValueError(f"{spec.name} is an ask/tell optimizer, which takes no x0")
+        t0 = time.perf_counter()
+        x, fun, nfev, nit, history = run_ask_tell(spec, problem, rng, settings, budget, target)
     elapsed = time.perf_counter() - t0
     fun = float(fun)
     if fun <= target:
