@@ -446,3 +446,20 @@ def test_installed_package_in_solve_ik_and_bench(plugin_site, tmp_path):
     assert report.PYTHON_NOTE in md
     csv_rows = (tmp_path / "out" / "results.csv").read_text(encoding="utf-8").splitlines()
     assert sum(line.startswith("MYALGO,") for line in csv_rows) == 2
+    # here the package is not installed: the report is still made from the store alone
+    assert "MYALGO" not in algorithm_names()
+    again = report.build_report(tmp_path / "out")["markdown"].read_text(encoding="utf-8")
+    assert "| MYALGO | 2 |" in again and "†" not in again  # not loadable here: unmarked
+
+
+def test_built_in_studies_keep_to_eosma_own_algorithms():
+    from eosma.bench.spec import builtin_spec
+    from eosma.warmup import _algorithm_tasks
+
+    register_algorithm(ask_tell_spec("Extra"))
+    assert "Extra" in algorithm_names() and "Extra" not in algorithm_names(builtin=True)
+    for name in ("scenario1", "scenario2-panda-equal-nfev"):
+        labels = [a.label for a in builtin_spec(name).algorithms]
+        assert "Extra" not in labels and labels == algorithm_names(multiobjective=False,
+                                                                   builtin=True)
+    assert "Extra" not in [name for name, _ in _algorithm_tasks()]

@@ -31,7 +31,7 @@ def _algorithm_tasks() -> list[tuple[str, Callable[[], object]]]:
 
     sphere = Problem.test_function("sphere", 3)
     tasks: list[tuple[str, Callable[[], object]]] = []
-    for name in algorithm_names():
+    for name in algorithm_names(builtin=True):
         spec = get_algorithm(name)
         pop = max(spec.min_pop_size, 10)
         if spec.multiobjective:

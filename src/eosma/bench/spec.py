@@ -145,16 +145,24 @@ class AlgorithmEntry:
     params: Mapping[str, float] = field(default_factory=dict)
 
     @classmethod
-    def parse(cls, item: Any, where: str, multiobjective: bool = False) -> AlgorithmEntry:
+    def parse(cls, item: Any, where: str, multiobjective: bool = False,
+              stored: bool = False) -> AlgorithmEntry:
+        """An entry from a name or a table; ``stored``: from a store, whose names are
+        canonical already (so a report needs no plugin that ran the study)."""
+        def canonical(name: Any) -> str:
+            if stored and isinstance(name, str):
+                return name
+            return canonical_algorithm(name, multiobjective)
+
         if isinstance(item, str):
-            method = canonical_algorithm(item, multiobjective)
+            method = canonical(item)
             return cls(method, method)
         if not isinstance(item, Mapping):
             raise SpecError(f"{where} must be a name or a table with name, label, params")
         _check_keys(item, _ALGORITHM_KEYS, where)
         if "name" not in item:
             raise SpecError(f"{where} needs a name")
-        method = canonical_algorithm(item["name"], multiobjective)
+        method = canonical(item["name"])
         label = item.get("label", method)
         if not isinstance(label, str) or not label.strip() or label != label.strip():
             raise SpecError(f"{where}: label must be a non-empty string without outer spaces")
@@ -383,8 +391,10 @@ class ExperimentSpec:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, base_dir: Path | None = None,
-                  default_name: str | None = None) -> ExperimentSpec:
-        """A spec from a TOML-like mapping; unknown keys and bad values raise SpecError."""
+                  default_name: str | None = None, stored: bool = False) -> ExperimentSpec:
+        """A spec from a TOML-like mapping; unknown keys and bad values raise SpecError.
+        ``stored``: the dict of :meth:`to_dict` from a store, taken with its algorithm names
+        as they are."""
         if not isinstance(data, Mapping):
             raise SpecError("a spec must be a table")
         _check_keys(data, _TOP_KEYS, "the spec")
@@ -399,7 +409,7 @@ class ExperimentSpec:
         items = data["algorithms"]
         if not isinstance(items, list):
             raise SpecError("algorithms must be a list of names or tables")
-        algorithms = tuple(AlgorithmEntry.parse(item, f"algorithms[{i}]", multi)
+        algorithms = tuple(AlgorithmEntry.parse(item, f"algorithms[{i}]", multi, stored)
                            for i, item in enumerate(items))
         raw_targets = data.get("targets", {})
         if not isinstance(raw_targets, Mapping):
@@ -490,7 +500,8 @@ def _urdf_fields(data: Mapping[str, Any], base_dir: Path | None) -> dict[str, An
 def _all_single_objective() -> tuple[AlgorithmEntry, ...]:
     from eosma.optim import algorithm_names
 
-    return tuple(AlgorithmEntry(n, n) for n in algorithm_names(multiobjective=False))
+    return tuple(AlgorithmEntry(n, n)
+                 for n in algorithm_names(multiobjective=False, builtin=True))
 
 
 def builtin_spec(name: str) -> ExperimentSpec:
@@ -508,7 +519,7 @@ def builtin_spec(name: str) -> ExperimentSpec:
     modes = {"scenario1": "position", "scenario2": "pose"}
     poses = {"mo-p1": "P1", "mo-p2": "P2"}
     if name in poses:
-        names, notes = importable_algorithms(multiobjective=True)
+        names, notes = importable_algorithms(multiobjective=True, builtin=True)
         if not names:
             raise SpecError(f"{name}: no multi-objective algorithm can be imported; "
                             + "; ".join(notes))

@@ -243,7 +243,7 @@ class Store:
         return dict(self._conn.execute("SELECT key, value FROM meta"))
 
     def spec(self) -> ExperimentSpec:
-        return ExperimentSpec.from_dict(json.loads(self.meta()["spec"]))
+        return ExperimentSpec.from_dict(json.loads(self.meta()["spec"]), stored=True)
 
     @translated
     def targets(self) -> np.ndarray:

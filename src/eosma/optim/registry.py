@@ -148,11 +148,13 @@ def _extras() -> dict[str, Algorithm]:
     return {**_discover(), **_registered}
 
 
-def algorithm_names(*, multiobjective: bool | None = None) -> list[str]:
-    """Registered names (built-ins, then :func:`register_algorithm`'s and the entry points'),
-    optionally only single- or only multi-objective ones."""
-    kinds = {**{n: mo for n, (_, _, mo) in _TABLE.items()},
-             **{n: s.multiobjective for n, s in _extras().items()}}
+def algorithm_names(*, multiobjective: bool | None = None, builtin: bool = False) -> list[str]:
+    """Registered names (built-ins, then :func:`register_algorithm`'s and the entry points';
+    with ``builtin``, eosma's own only), optionally only single- or only multi-objective
+    ones."""
+    kinds = {n: mo for n, (_, _, mo) in _TABLE.items()}
+    if not builtin:
+        kinds.update({n: s.multiobjective for n, s in _extras().items()})
     return [n for n, mo in kinds.items() if multiobjective is None or mo == multiobjective]
 
 
@@ -196,13 +198,15 @@ def is_compiled(name: str) -> bool | None:
         return None
 
 
-def importable_algorithms(multiobjective: bool) -> tuple[list[str], list[str]]:
+def importable_algorithms(multiobjective: bool, builtin: bool = False
+                          ) -> tuple[list[str], list[str]]:
     """(names whose module imports, notes on those skipped) of the registry's single- or
-    multi-objective algorithms, the registered and entry-point ones included. A module that
+    multi-objective algorithms, the registered and entry-point ones included unless
+    ``builtin``. A module that
     is missing (or fails to import), or an entry point that fails to load, is skipped with a
     note (the contract tests take their algorithm lists from here too)."""
     names, notes = [], []
-    for name in algorithm_names(multiobjective=multiobjective):
+    for name in algorithm_names(multiobjective=multiobjective, builtin=builtin):
         if name in _TABLE:
             try:
                 importlib.import_module(_TABLE[name][0])
@@ -211,7 +215,8 @@ def importable_algorithms(multiobjective: bool) -> tuple[list[str], list[str]]:
                              f"({type(exc).__name__}: {exc})")
                 continue
         names.append(name)
-    notes += [f"{name} skipped: {why}" for name, why in _plugin_errors.items()]
+    if not builtin:
+        notes += [f"{name} skipped: {why}" for name, why in _plugin_errors.items()]
     return names, notes
 
 
