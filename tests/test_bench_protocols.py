@@ -21,9 +21,10 @@ from eosma.ik.paper_rule import equal_nfev_iterations, resolve
 from eosma.optim import get_algorithm
 
 DATA = Path(__file__).parent / "data"
+EQUAL_THRESHOLD = 1e-6
 N, T = 10, 24
 EQUAL = {"name": "equal", "mode": "position", "seed": 5, "pop_size": N, "max_iter": T,
-         "max_failures": 2, "targets": {"count": 3}, "budget": "nfev",
+         "max_failures": 2, "targets": {"count": 3}, "budget": "nfev", "success_threshold": 1e-6,
          "algorithms": ["EOSMA", "EO", "L-SHADE", "CMA-ES", "MULTISTART-LM"]}
 
 
@@ -178,11 +179,30 @@ def test_compare_pools_friedman_over_every_study_target_block(two_studies, tmp_p
     assert pooled["blocks"] == 8 and pooled["algorithms"] == labels
     assert [pooled["mean_ranks"][lab] for lab in labels] == pytest.approx(ranks)
     assert pooled["p_value"] == pytest.approx(friedmanchisquare(*np.array(blocks).T).pvalue)
+    solved = np.where(np.array(blocks) < EQUAL_THRESHOLD, 0.0, np.array(blocks))
+    tied = data["pooled_friedman_solved_tied"]["mean_ranks"]
+    assert [tied[lab] for lab in labels] == pytest.approx(rankdata(solved, axis=1).mean(0))
+
     md = paths["markdown"].read_text()
     assert "## Robot paper7dof" in md and "## Robot panda" in md
     assert md.index("## Robot paper7dof") < md.index("## Robot panda")
     assert "paper protocol" in md and "equal nfev" in md
     assert paths["ranks"].stat().st_size > 0
+
+
+def test_solved_tied_ranking_ties_only_what_is_below_the_threshold():
+    from eosma.bench.compare import Study, pooled_friedman
+
+    spec = ExperimentSpec.from_dict({**EQUAL, "algorithms": ["EOSMA", "EO", "DE"]})
+    fitness = {"EOSMA": [1e-17, 1e-3], "EO": [1e-9, 1e-4], "DE": [1e-2, 1e-5]}
+    rows = [{"algorithm": a, "target": t, "fitness": f}
+            for a, values in fitness.items() for t, f in enumerate(values)]
+    study = Study(Path("."), spec, rows, [], None)
+    raw, labels = pooled_friedman([study])
+    tied, _ = pooled_friedman([study], tie_solved=True)
+    assert labels == ["EOSMA", "EO", "DE"]
+    assert raw.mean_ranks == {"EOSMA": 2.0, "EO": 2.0, "DE": 2.0}
+    assert tied.mean_ranks == {"EOSMA": 2.25, "EO": 1.75, "DE": 2.0}
 
 
 def test_compare_cli_and_its_errors(two_studies, tmp_path, capsys):
