@@ -20,7 +20,6 @@ from eosma.bench.spec import (
     ExperimentSpec,
     SpecError,
     builtin_spec,
-    importable_algorithms,
     load_spec,
 )
 from eosma.bench.stats import compare_hv, reaches_box, reference_front
@@ -31,6 +30,7 @@ from eosma.cli import main
 from eosma.ik.pareto import PAPER_POSES
 from eosma.optim.indicators import hypervolume, igd
 from eosma.optim.pareto import nondominated_mask
+from eosma.optim.registry import importable_algorithms
 
 AVAILABLE, SKIPPED = importable_algorithms(multiobjective=True)
 # MOEOSMA, a label variant of it, eosma's hybrid, and NSGA-II when its module imports

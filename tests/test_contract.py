@@ -4,9 +4,9 @@
 import numpy as np
 import pytest
 
-from eosma.bench.spec import importable_algorithms
 from eosma.objectives import Problem
 from eosma.optim import get_algorithm, minimize
+from eosma.optim.registry import importable_algorithms
 
 ALGORITHMS = importable_algorithms(multiobjective=False)[0]
 

@@ -5,11 +5,10 @@ import numpy as np
 import pytest
 from helpers import zdt1
 
-from eosma.bench.spec import importable_algorithms
-from eosma.optim import get_algorithm
-from eosma.optim.base import minimize_multi
+from eosma.optim import get_algorithm, minimize_multi
 from eosma.optim.indicators import hypervolume, igd
 from eosma.optim.pareto import nondominated_mask
+from eosma.optim.registry import importable_algorithms
 
 ALGORITHMS = importable_algorithms(multiobjective=True)[0]
 # every algorithm with its defaults, and the code variants that reproduce published code

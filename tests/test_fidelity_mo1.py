@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from eosma.objectives import Problem
+from eosma.optim import minimize_multi
 from eosma.optim._random import next_u64, rand, stream_state
-from eosma.optim.base import minimize_multi
 from eosma.optim.baselines._grid import (
     grid_create,
     grid_delete,

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from eosma.objectives import Problem
+from eosma.optim import minimize_multi
 from eosma.optim._random import rand, stream_state
-from eosma.optim.base import minimize_multi
 from eosma.optim.baselines.mompa import elite_from_archive, pareto_memory
 from eosma.optim.baselines.momvo import sorted_rates, white_hole, white_hole_table
 from eosma.optim.baselines.mosma import archive_merge, food_index, nds_weights

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from eosma.objectives import Problem
-from eosma.optim.base import minimize_multi
+from eosma.optim import minimize_multi
 from eosma.optim.baselines._nds import (
     crowding_by_front,
     crowding_distance,

@@ -16,8 +16,7 @@ from eosma import solve_ik
 from eosma.bench.spec import SpecError, load_spec, resolve_algorithms
 from eosma.checks import Param
 from eosma.objectives import Problem
-from eosma.optim import algorithm_names, get_algorithm, minimize, parameter_table
-from eosma.optim.base import minimize_multi
+from eosma.optim import algorithm_names, get_algorithm, minimize, minimize_multi, parameter_table
 
 SPHERE = Problem.test_function("sphere", 3)
 P2 = [0.3, 0.2, 0.5, 0.1, 0.2, 0.3]  # a pose: position + Eq. 26 angles

@@ -12,8 +12,8 @@ from eosma.ik.front_polish import front_weights, polish_front
 from eosma.ik.paper_rule import seed_sequence
 from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import Chain, get_robot
+from eosma.optim import minimize_multi
 from eosma.optim._random import stream_state
-from eosma.optim.base import minimize_multi
 from eosma.optim.indicators import hypervolume, knee_point
 from eosma.optim.pareto import archive_update
 

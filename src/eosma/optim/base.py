@@ -30,7 +30,6 @@ their times are not comparable). ``docs/extending.md`` shows how to add either k
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
@@ -41,7 +40,6 @@ import numpy as np
 from eosma.checks import Param, real_array
 from eosma.objectives import Problem
 from eosma.optim._ops import INT_MAX
-from eosma.optim._random import stream_state
 
 MAX_POP = 10**6  # population and archive rows: memory stays bounded
 MAX_ITER = 10**7  # a run keeps one best value per iteration (80 MB at most)
@@ -183,86 +181,6 @@ def initial_population(rng: np.random.Generator, problem: Problem, pop_size: int
     return np.ascontiguousarray(X)
 
 
-def _warm_up(spec: AlgorithmSpec, problem: Problem) -> None:
-    """Load (or compile) the kernel for this problem's types before the clock starts, so that
-    ``time_s`` measures the run, not numba's one-off start-up."""
-    if getattr(spec.kernel, "signatures", True):
-        return
-    n = max(spec.min_pop_size, 4)
-    X = initial_population(np.random.default_rng(0), problem, n, None)
-    if problem.callback is not None:  # never call the user's function for a warm-up
-        problem = replace(problem, callback=lambda X: np.zeros((X.shape[0], problem.n_obj)))
-    with problem.bind() as rec:
-        spec.kernel(rec, problem.lower, problem.upper, X, 1, n, -np.inf,
-                    stream_state(np.random.default_rng(0)),
-                    param_vector(spec, spec.params))
-
-
-def minimize(
-    problem: Problem,
-    method: str = "EOSMA",
-    *,
-    seed: int | np.random.SeedSequence | np.random.Generator | None = None,
-    pop_size: int | None = None,
-    max_iter: int | None = None,
-    max_nfev: int | None = None,
-    target_fitness: float | None = None,
-    preset: str | None = None,
-    x0: np.ndarray | None = None,
-    **params: float,
-) -> OptimizeResult:
-    """Minimise a single-objective :class:`~eosma.objectives.Problem` with a registered algorithm
-    (a compiled kernel, or a Python ask/tell optimizer: :mod:`eosma.optim.ask_tell`).
-
-    ``preset`` picks a parameter set of the algorithm (for EOSMA: ``"scenario1"``,
-    ``"scenario2"``); explicit keywords override it. ``target_fitness`` stops a run early.
-    """
-    from eosma.optim.registry import get_algorithm
-
-    spec = get_algorithm(method)
-    if spec.multiobjective:
-        raise ValueError(f"{spec.name} is multi-objective; use eosma.optim.minimize_multi")
-    if problem.n_obj != 1:
-        raise ValueError(f"problem has {problem.n_obj} objectives; {spec.name} needs one")
-    settings = spec.resolve(preset, {"pop_size": pop_size, "max_iter": max_iter, **params})
-    n, iters = int(settings["pop_size"]), int(settings["max_iter"])
-    budget = INT_MAX if max_nfev is None else spec.check("max_nfev", max_nfev, MAX_NFEV)
-    target = (-np.inf if target_fitness is None
-              else spec.check("target_fitness", target_fitness, TARGET))
-    rng = as_generator(seed)
-    if isinstance(spec, AlgorithmSpec):
-        values = param_vector(spec, settings)
-        X0 = initial_population(rng, problem, n, x0)
-        _warm_up(spec, problem)
-        t0 = time.perf_counter()
-        with problem.bind() as rec:
-            x, fun, nfev, nit, history = spec.kernel(rec, problem.lower, problem.upper, X0,
-                                                     iters, budget, target, stream_state(rng),
-                                                     values)
-    else:  # a Python ask/tell optimizer (eosma.optim.ask_tell)
-        from eosma.optim.ask_tell import run_ask_tell
-
-        if x0 is not None:
-            raise ValueError(f"{spec.name} is an ask/tell optimizer, which takes no x0")
-        t0 = time.perf_counter()
-        x, fun, nfev, nit, history = run_ask_tell(spec, problem, rng, settings, budget, target)
-    elapsed = time.perf_counter() - t0
-    fun = float(fun)
-    if fun <= target:
-        message = f"target fitness {target:g} reached"
-    elif nfev >= budget:
-        message = f"evaluation budget of {budget} spent"
-    else:
-        message = f"{nit} iterations done"
-    return OptimizeResult(
-        x=np.asarray(x), fun=fun, nfev=int(nfev), nit=int(nit), history=np.asarray(history),
-        success=bool(np.isfinite(fun) and (target_fitness is None or fun <= target)),
-        message=message, method=spec.name, time_s=elapsed,
-        settings={**settings, "pop_size": n, "max_iter": iters},
-        seed=seed if isinstance(seed, int) else None,
-    )
-
-
 @dataclass
 class MOResult:
     """Outcome of one multi-objective run: the final archive (Pareto set and front)."""
@@ -276,61 +194,3 @@ class MOResult:
     time_s: float
     settings: dict[str, Any]
     seed: int | None = None
-
-
-def minimize_multi(
-    problem: Problem,
-    method: str = "MOEOSMA",
-    *,
-    seed: int | np.random.SeedSequence | np.random.Generator | None = None,
-    pop_size: int | None = None,
-    max_iter: int | None = None,
-    archive_size: int | None = None,
-    max_nfev: int | None = None,
-    preset: str | None = None,
-    x0: np.ndarray | None = None,
-    **params: float,
-) -> MOResult:
-    """Approximate the Pareto front of a multi-objective problem with a registered algorithm.
-
-    Multi-objective kernels share one signature::
-
-        kernel(problem, lb, ub, X0, max_iter, max_nfev, archive_size, rng, params)
-            -> (archive_X, archive_F, nfev, nit)
-
-    with the budget rules of the single-objective contract. ``archive_size`` defaults to the
-    population size (the paper: 100 and 100).
-    """
-    from eosma.optim.registry import get_algorithm
-
-    spec = get_algorithm(method)
-    if not spec.multiobjective:
-        raise ValueError(f"{spec.name} is single-objective; use eosma.optim.minimize")
-    if problem.n_obj < 2:
-        raise ValueError(f"{spec.name} needs a problem with two or more objectives")
-    settings = spec.resolve(preset, {"pop_size": pop_size, "max_iter": max_iter, **params})
-    n, iters = int(settings["pop_size"]), int(settings["max_iter"])
-    capacity = spec.check("archive_size", n if archive_size is None else archive_size,
-                          ARCHIVE_SIZE)
-    budget = INT_MAX if max_nfev is None else spec.check("max_nfev", max_nfev, MAX_NFEV)
-    values = param_vector(spec, settings)
-    rng = as_generator(seed)
-    X0 = initial_population(rng, problem, n, x0)
-    if not getattr(spec.kernel, "signatures", True):  # load the kernel off the clock
-        warm = problem if problem.callback is None else replace(
-            problem, callback=lambda X: np.zeros((X.shape[0], problem.n_obj)))
-        with warm.bind() as rec:
-            spec.kernel(rec, warm.lower, warm.upper, X0[:n], 1, n, capacity,
-                        stream_state(np.random.default_rng(0)), values)
-    t0 = time.perf_counter()
-    with problem.bind() as rec:
-        AX, AF, nfev, nit = spec.kernel(rec, problem.lower, problem.upper, X0, iters, budget,
-                                        capacity, stream_state(rng), values)
-    elapsed = time.perf_counter() - t0
-    message = (f"evaluation budget of {budget} spent" if nfev >= budget
-               else f"{nit} iterations done")
-    return MOResult(X=np.asarray(AX), F=np.asarray(AF), nfev=int(nfev), nit=int(nit),
-                    message=message, method=spec.name, time_s=elapsed,
-                    settings={**settings, "pop_size": n, "max_iter": iters,
-                              "archive_size": capacity},
-                    seed=seed if isinstance(seed, int) else None)
