@@ -11,7 +11,8 @@ import pytest
 import eosma
 
 SRC = Path(eosma.__file__).resolve().parent
-CORE = {"checks", "_loops", "_cache", "extras", "progress"}  # shared helpers, below everything
+# shared helpers and the paper's constants, below everything
+CORE = {"checks", "_loops", "_cache", "extras", "progress", "paper"}
 # part → the parts it may import (besides itself and the core)
 ALLOWED = {
     "core": set(),

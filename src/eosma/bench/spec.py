@@ -60,12 +60,12 @@ from eosma.bench.errors import SpecError
 from eosma.objectives import BIOBJECTIVE as MULTIOBJECTIVE
 from eosma.objectives import METRICS, MODES
 from eosma.optim.registry import importable_algorithms
+from eosma.paper import MO_ARCHIVE, MO_BUDGET, MO_RUNS, TABLE3
 
-# Table 3: scenario 1 (position) N = 50, 500 iterations; scenario 2 (pose) N = 100, 1000;
-# multi-objective: N = 100, 1000 iterations, archive 100, 20 runs
-PAPER_BUDGET = {"position": (50, 500), "pose": (100, 1000), "biobjective": (100, 1000)}
-PAPER_ARCHIVE = 100
-PAPER_MO_RUNS = 20
+# Table 3's budgets and the multi-objective study's (eosma.paper)
+PAPER_BUDGET = {**TABLE3, MULTIOBJECTIVE: MO_BUDGET}
+PAPER_ARCHIVE = MO_ARCHIVE
+PAPER_MO_RUNS = MO_RUNS
 RESERVED_PARAMS = ("pop_size", "max_iter", "archive_size")
 
 BUDGETS = ("iterations", "nfev")  # the paper's N and T for all; or equal evaluations N·T

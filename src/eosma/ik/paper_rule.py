@@ -14,16 +14,14 @@ from eosma.ik.result import IKResult
 from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import Chain, euler_eq26, rotation_error
 from eosma.optim import OptimizeResult, get_algorithm, minimize
+from eosma.paper import MAX_FAILURES, PRESETS, SUCCESS_THRESHOLD, TABLE3
 
-SUCCESS_THRESHOLD = 1e-6
-MAX_FAILURES = 10
 _MAX_FAILURES = Param(MAX_FAILURES, 1, 10**6, integer=True)
 _THRESHOLD = Param(SUCCESS_THRESHOLD, 0, low_open=True)
-# Table 3: scenario 1 (position) N = 50, max_t = 500; scenario 2 (pose) N = 100, max_t = 1000
+# Table 3's scenarios: the preset named after each, N and max_t
 SCENARIOS: dict[str, dict[str, Any]] = {
-    "position": {"preset": "scenario1", "pop_size": 50, "max_iter": 500},
-    "pose": {"preset": "scenario2", "pop_size": 100, "max_iter": 1000},
-}
+    mode: {"preset": PRESETS[mode], "pop_size": n, "max_iter": t}
+    for mode, (n, t) in TABLE3.items()}
 
 
 def seed_sequence(seed) -> tuple[np.random.SeedSequence, int | None]:

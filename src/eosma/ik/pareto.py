@@ -16,6 +16,7 @@ from eosma.optim import minimize_multi
 from eosma.optim._random import stream_state
 from eosma.optim.indicators import hypervolume, knee_point
 from eosma.optim.pareto import archive_update
+from eosma.paper import MO_ARCHIVE, MO_BUDGET
 
 HYBRID = "MOEOSMA-LM"  # eosma's hybrid: MOEOSMA, then the front polish
 HYBRID_BASE = "MOEOSMA"
@@ -76,9 +77,9 @@ def pareto_ik(
     metric: str = "euler",
     seed: int | None = None,
     ref: tuple[float, float] | None = None,
-    pop_size: int = 100,
-    max_iter: int = 1000,
-    archive_size: int = 100,
+    pop_size: int = MO_BUDGET[0],
+    max_iter: int = MO_BUDGET[1],
+    archive_size: int = MO_ARCHIVE,
     **params: float,
 ) -> ParetoResult:
     """Pareto front of (position error, orientation error) for a pose ``target``.

@@ -48,6 +48,7 @@ from eosma.optim._ops import evaluate_budget, greedy_select, repair_midpoint, up
 from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale
+from eosma.paper import PRESETS, TABLE3
 
 
 @njit(cache=True)
@@ -190,8 +191,10 @@ EOSMA = AlgorithmSpec(
     citation="Yin, Luo, Zhou, Zhou, Zhu (2022), Sci. Rep. 12:9421, Eq. 15-18, Algorithm 1",
     presets={
         # Table 3 and the parameter settings text: scenario 1 position only, scenario 2 pose
-        "scenario1": {"pop_size": 50, "max_iter": 500, "q": 0.0, "a1": 1.0, "a2": 2.0},
-        "scenario2": {"pop_size": 100, "max_iter": 1000, "q": 1.0, "a1": 2.0, "a2": 2.0},
+        PRESETS["position"]: {"pop_size": TABLE3["position"][0],
+                              "max_iter": TABLE3["position"][1], "q": 0.0, "a1": 1.0, "a2": 2.0},
+        PRESETS["pose"]: {"pop_size": TABLE3["pose"][0], "max_iter": TABLE3["pose"][1],
+                          "q": 1.0, "a1": 2.0, "a2": 2.0},
     },
     evals_per_iter=_evals_per_iter,
     min_pop_size=3,
