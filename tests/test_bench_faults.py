@@ -21,9 +21,10 @@ import numpy as np
 import pytest
 
 from eosma.bench import fingerprint
+from eosma.bench.catalog import load_spec
 from eosma.bench.executors import LocalPool
 from eosma.bench.runner import settings_of
-from eosma.bench.spec import ExperimentSpec, load_spec
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.store import FILENAME, Store
 from eosma.bench.targets import make_targets
 from eosma.cli import main

@@ -12,16 +12,13 @@ import numpy as np
 import pytest
 from helpers import table_rows
 
+from eosma.bench.catalog import builtin_spec, load_spec
+from eosma.bench.errors import SpecError
 from eosma.bench.paper_tables import TABLE8
 from eosma.bench.report_format import fmt as _fmt
 from eosma.bench.runner import all_tasks, run_experiment, settings_of
 from eosma.bench.seeds import int_seed, task_seed, task_spawn_key
-from eosma.bench.spec import (
-    ExperimentSpec,
-    SpecError,
-    builtin_spec,
-    load_spec,
-)
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.stats import compare_hv, reaches_box, reference_front
 from eosma.bench.store import TIMING_FIELDS, Store
 from eosma.bench.targets import make_targets

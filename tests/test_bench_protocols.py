@@ -10,11 +10,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from eosma.bench.catalog import BUILTIN, builtin_spec, load_spec
 from eosma.bench.compare import build_comparison
 from eosma.bench.errors import SpecError
 from eosma.bench.report import build_report
 from eosma.bench.runner import run_experiment, settings_of
-from eosma.bench.spec import BUILTIN, ExperimentSpec, builtin_spec, load_spec
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.store import Store
 from eosma.bench.worker import study_call
 from eosma.ik.paper_rule import equal_nfev_iterations, resolve

@@ -15,10 +15,11 @@ import numpy as np
 import pytest
 from helpers import stored_content
 
+from eosma.bench.catalog import load_spec
 from eosma.bench.errors import BenchError, SpecError
 from eosma.bench.runner import all_tasks, run_experiment, settings_of
 from eosma.bench.seeds import task_spawn_key
-from eosma.bench.spec import ExperimentSpec, load_spec
+from eosma.bench.spec import ExperimentSpec
 from eosma.bench.store import FILENAME, Store
 from eosma.bench.targets import make_targets
 from eosma.bench.worker import run_task

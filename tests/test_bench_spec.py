@@ -5,15 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from eosma.bench.catalog import builtin_spec, load_spec
+from eosma.bench.errors import SpecError
+from eosma.bench.resolve import resolve_algorithms
 from eosma.bench.seeds import targets_seed, task_seed
-from eosma.bench.spec import (
-    AlgorithmEntry,
-    ExperimentSpec,
-    SpecError,
-    builtin_spec,
-    load_spec,
-    resolve_algorithms,
-)
+from eosma.bench.spec import ExperimentSpec
+from eosma.bench.spec_items import AlgorithmEntry
 from eosma.bench.targets import load_targets, make_targets, random_targets, save_targets
 from eosma.optim import algorithm_names
 
@@ -172,7 +169,7 @@ def test_task_seeds_depend_on_the_key_only():
 
 @pytest.mark.parametrize("arm", ["panda", "iiwa14"])
 def test_builtin_scenarios_on_real_arms_use_the_geodesic_metric(arm):
-    from eosma.bench.spec import BUILTIN, builtin_spec
+    from eosma.bench.catalog import BUILTIN, builtin_spec
 
     for k, mode in ((1, "position"), (2, "pose")):
         spec = builtin_spec(f"scenario{k}-{arm}")

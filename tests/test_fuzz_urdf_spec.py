@@ -6,7 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from eosma.bench.spec import ExperimentSpec, SpecError
+from eosma.bench.errors import SpecError
+from eosma.bench.spec import ExperimentSpec
 from eosma.kinematics.urdf import URDFError, load_urdf
 
 pytest.importorskip("yourdfpy")

@@ -3,7 +3,8 @@
 import numpy as np
 
 from eosma import get_robot, solve_ik
-from eosma.bench.spec import ExperimentSpec, resolve_algorithms
+from eosma.bench.resolve import resolve_algorithms
+from eosma.bench.spec import ExperimentSpec
 from eosma.ik import ik_method_names
 
 

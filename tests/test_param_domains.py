@@ -13,7 +13,9 @@ from hypothesis import event, given
 from hypothesis import strategies as st
 
 from eosma import solve_ik
-from eosma.bench.spec import SpecError, load_spec, resolve_algorithms
+from eosma.bench.catalog import load_spec
+from eosma.bench.errors import SpecError
+from eosma.bench.resolve import resolve_algorithms
 from eosma.checks import Param
 from eosma.objectives import Problem
 from eosma.optim import algorithm_names, get_algorithm, minimize, minimize_multi, parameter_table

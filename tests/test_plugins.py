@@ -20,7 +20,7 @@ from numba import njit
 
 import eosma
 from eosma.bench import report
-from eosma.bench.spec import AlgorithmEntry
+from eosma.bench.spec_items import AlgorithmEntry
 from eosma.ik import methods
 from eosma.ik.methods import get_ik_method
 from eosma.ik.pareto import HYBRID, pareto_ik
@@ -453,7 +453,7 @@ def test_installed_package_in_solve_ik_and_bench(plugin_site, tmp_path):
 
 
 def test_built_in_studies_keep_to_eosma_own_algorithms():
-    from eosma.bench.spec import builtin_spec
+    from eosma.bench.catalog import builtin_spec
     from eosma.warmup import _algorithm_tasks
 
     register_algorithm(ask_tell_spec("Extra"))

@@ -20,8 +20,8 @@ def _algorithms(text: str) -> list[str]:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from eosma._cli_io import check_out_dir, note
+    from eosma.bench.catalog import load_spec
     from eosma.bench.runner import run_experiment
-    from eosma.bench.spec import load_spec
 
     if args.out is not None:
         check_out_dir(args.out, "--out")

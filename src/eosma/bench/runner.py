@@ -31,12 +31,8 @@ import numpy as np
 from eosma.bench import fingerprint as fingerprints
 from eosma.bench.errors import BenchError
 from eosma.bench.executors import call_portable, check_pool_options, make_pool
-from eosma.bench.spec import (
-    ExperimentSpec,
-    check_size,
-    resolve_algorithms,
-    resolved_params,
-)
+from eosma.bench.resolve import resolve_algorithms, resolved_params
+from eosma.bench.spec import ExperimentSpec, check_size
 from eosma.bench.store import Store
 from eosma.bench.store_errors import StoreError
 from eosma.bench.targets import make_targets
