@@ -11,8 +11,9 @@ where it stands, from the slope of the front through its neighbours (sorted by f
 and the two end members get 1e-10 and 1e10, which drive them to the extremes (least position
 error, least posture error). Residual e = (p_target − p, √μ·δ) with δ = Eq. 26 angles of the
 target minus those of q (Jacobian of the angles by central differences, h = 1e-6) or the
-rotation vector of R_target·Rᵀ (geometric Jacobian); steps as in :func:`eosma.ik._solver.converge`
-(damped, projected onto the joint box, kept only when ‖e‖² falls).
+rotation vector of R_target·Rᵀ (geometric Jacobian); steps as in
+:func:`eosma.ik.lm_kernels.converge` (damped, projected onto the joint box, kept only when
+‖e‖² falls).
 :func:`eosma.ik.pareto.pareto_ik` polishes random joint vectors too, with log-spaced weights.
 """
 
@@ -21,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.ik._solver import residual as _residual
+from eosma.ik.lm_kernels import residual as _residual
 from eosma.kinematics._kernels import euler_eq26, fk34, fk_jacobian
 
 MU_END = 1e10  # weight at the ends of the front: 1/MU_END for the least position error
