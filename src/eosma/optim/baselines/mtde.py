@@ -86,6 +86,169 @@ def _keep_parent_mask(rng, count, pos, keep):
         keep[pos[a]] = True
 
 
+@njit(cache=True, inline="always")
+def _winner(n_imp, n_fes, win):
+    """The group with the best improvement rate (Definitions 1–2), counts reset."""
+    best_rate = -1.0
+    for g in range(3):
+        rate = n_imp[g] / n_fes[g] if n_fes[g] > 0 else np.inf
+        if rate > best_rate:
+            best_rate = rate
+            win = g
+    n_imp[:] = 1.0
+    n_fes[:] = 0.0
+    return win
+
+
+@njit(cache=True, inline="always")
+def _distribute(rng, N, win, portion, group, members, n_members, n_fes):
+    """Winner-based distribution (Eqs. 2–4): ``portion`` random agents to each loser group,
+    the rest to the winner."""
+    perm = permutation(rng, N)
+    k = 0
+    n_members[:] = 0
+    for g in range(3):
+        if g == win:
+            continue
+        for _ in range(portion):
+            i = perm[k]
+            k += 1
+            group[i] = g
+            members[g, n_members[g]] = i
+            n_members[g] += 1
+    while k < N:
+        i = perm[k]
+        k += 1
+        group[i] = win
+        members[win, n_members[win]] = i
+        n_members[win] += 1
+    for g in range(3):
+        n_fes[g] += n_members[g]
+
+
+@njit(cache=True, inline="always")
+def _r_tvp(rng, X, f, arch, n_all, members, nR, Fv, row_perm, pr, ca1, U, rank_f, pos, keep):
+    """R-TVP: representative-based moves towards a p-best and away from a p-worst member."""
+    N, D = X.shape
+    for a in range(nR):
+        rank_f[a] = f[members[_R, a]]
+    order = np.argsort(rank_f[:nR], kind="mergesort")
+    p_np = min(max(int(np.floor(pr * nR + 0.5)), 2), nR)
+    for a in range(nR):
+        i = members[_R, a]
+        pb = members[_R, order[randint(rng, p_np)]]
+        pw = members[_R, order[nR - 1 - randint(rng, p_np)]]
+        r = index_excluding(rng, n_all, i, -1, -1)
+        xr = X[r] if r < N else arch[r - N]
+        _keep_parent_mask(rng, row_perm[i] % D + 1, pos, keep)
+        F = Fv[i]
+        for j in range(D):
+            if keep[j]:
+                U[i, j] = X[i, j]
+            else:
+                U[i, j] = (X[i, j] + F * (X[pb, j] - X[i, j])
+                           + F * (X[pw, j] - X[i, j]) + ca1 * (xr[j] - X[i, j]))
+
+
+@njit(cache=True, inline="always")
+def _l_tvp(rng, X, arch, n_all, members, nL, Fv, ca2, U, rot):
+    """L-TVP: local moves between members of a shuffled ring."""
+    N, D = X.shape
+    for a in range(nL):
+        rot[a] = a
+    shuffle(rng, rot, nL)
+    s = 1 + randint(rng, 2)
+    for a in range(nL):
+        i = members[_L, a]
+        pm1 = members[_L, rot[(a + s) % nL]]
+        pm2 = members[_L, rot[(a + 3) % nL]]
+        r = index_excluding(rng, n_all, i, -1, -1)
+        xr = X[r] if r < N else arch[r - N]
+        F = Fv[i]
+        for j in range(D):
+            U[i, j] = X[i, j] + ca2 * (xr[j] - X[i, j]) + F * (X[pm1, j] - X[pm2, j])
+
+
+@njit(cache=True, inline="always")
+def _g_tvp(rng, X, members, nG, gh_X, count, row_perm, ca2, U, pos, keep, pair):
+    """G-TVP: moves from the gbest history archive along member differences."""
+    D = X.shape[1]
+    for a in range(nG):
+        i = members[_G, a]
+        draw_distinct(rng, nG, a, 2, pair)
+        x1 = members[_G, pair[0]]
+        x2 = members[_G, pair[1]]
+        gh = i % count
+        _keep_parent_mask(rng, row_perm[i] % D + 1, pos, keep)
+        for j in range(D):
+            if keep[j]:
+                U[i, j] = X[i, j]
+            else:
+                U[i, j] = gh_X[gh, j] + ca2 * (X[x1, j] - X[x2, j])
+
+
+@njit(cache=True, inline="always")
+def _gbest_history(X, f, gh_X, gh_f, count, H):
+    """Add the population's best to the gbest history archive when it beats the archive's mean
+    and is not in it yet (the worst member gives way once ``H`` are held); the new count."""
+    N = X.shape[0]
+    b = 0
+    for i in range(1, N):
+        if f[i] < f[b]:
+            b = i
+    fb = f[b]
+    mean_h = 0.0
+    scale = abs(fb)
+    for h in range(count):
+        mean_h += gh_f[h]
+        scale = max(scale, abs(gh_f[h]))
+    mean_h /= count
+    member = False
+    for h in range(count):
+        if abs(gh_f[h] - fb) <= 1e-12 * scale:
+            member = True
+    if fb < mean_h and not member:
+        if count >= H:
+            w = 0
+            for h in range(1, count):
+                if gh_f[h] > gh_f[w]:
+                    w = h
+        else:
+            w = count
+            count += 1
+        gh_f[w] = fb
+        gh_X[w] = X[b]
+    return count
+
+
+@njit(cache=True, inline="always")
+def _select(X, f, U, fu, group, n_imp, Fv, good_F, good_w, improved, arch, n_arch, head, mem,
+            mem_pos):
+    """Population update: improvement counts, life-time archive, F memory (weighted Lehmer
+    mean of the successful F), greedy selection; the archive's and memory's new positions."""
+    N, D = X.shape
+    n_good = 0
+    for i in range(N):
+        improved[i] = fu[i] < f[i]
+        if improved[i]:
+            n_imp[group[i]] += 1.0
+            good_F[n_good] = Fv[i]
+            good_w[n_good] = f[i] - fu[i]
+            n_good += 1
+    n_arch, head = fifo_archive_update(arch, n_arch, head, X, improved)
+    if n_good > 0:
+        m = weighted_lehmer_mean(good_F, good_w, n_good)
+        if np.isfinite(m):
+            mem[mem_pos] = m
+            mem_pos = (mem_pos + 1) % D
+    for i in range(N):
+        if improved[i]:
+            f[i] = fu[i]
+            for j in range(D):
+                X[i, j] = U[i, j]
+    return n_arch, head, mem_pos
+
+
 @njit(cache=True)
 def mtde_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     win_iter = max(1, int(params[0]))
@@ -136,144 +299,22 @@ def mtde_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         for i in range(N):
             Fv[i] = cauchy_positive(rng, mem[randint(rng, D)], sigma)
         row_perm = permutation(rng, N)  # row order of the transformation matrix M
-
-        # winner-based distribution (Definitions 1-2, Eqs. 2-4)
         if t % win_iter == 0:
-            best_rate = -1.0
-            for g in range(3):
-                rate = n_imp[g] / n_fes[g] if n_fes[g] > 0 else np.inf
-                if rate > best_rate:
-                    best_rate = rate
-                    win = g
-            n_imp[:] = 1.0
-            n_fes[:] = 0.0
-        perm = permutation(rng, N)
-        k = 0
-        n_members[:] = 0
-        for g in range(3):
-            if g == win:
-                continue
-            for _ in range(portion):
-                i = perm[k]
-                k += 1
-                group[i] = g
-                members[g, n_members[g]] = i
-                n_members[g] += 1
-        while k < N:
-            i = perm[k]
-            k += 1
-            group[i] = win
-            members[win, n_members[win]] = i
-            n_members[win] += 1
-        for g in range(3):
-            n_fes[g] += n_members[g]
+            win = _winner(n_imp, n_fes, win)
+        _distribute(rng, N, win, portion, group, members, n_members, n_fes)
         n_all = N + n_arch
-
-        # R-TVP
-        nR = n_members[_R]
-        if nR > 0:
-            for a in range(nR):
-                rank_f[a] = f[members[_R, a]]
-            order = np.argsort(rank_f[:nR], kind="mergesort")
-            p_np = min(max(int(np.floor(pr * nR + 0.5)), 2), nR)
-            for a in range(nR):
-                i = members[_R, a]
-                pb = members[_R, order[randint(rng, p_np)]]
-                pw = members[_R, order[nR - 1 - randint(rng, p_np)]]
-                r = index_excluding(rng, n_all, i, -1, -1)
-                xr = X[r] if r < N else arch[r - N]
-                _keep_parent_mask(rng, row_perm[i] % D + 1, pos, keep)
-                F = Fv[i]
-                for j in range(D):
-                    if keep[j]:
-                        U[i, j] = X[i, j]
-                    else:
-                        U[i, j] = (X[i, j] + F * (X[pb, j] - X[i, j])
-                                   + F * (X[pw, j] - X[i, j]) + ca1 * (xr[j] - X[i, j]))
-        # L-TVP
-        nL = n_members[_L]
-        if nL > 0:
-            for a in range(nL):
-                rot[a] = a
-            shuffle(rng, rot, nL)
-            s = 1 + randint(rng, 2)
-            for a in range(nL):
-                i = members[_L, a]
-                pm1 = members[_L, rot[(a + s) % nL]]
-                pm2 = members[_L, rot[(a + 3) % nL]]
-                r = index_excluding(rng, n_all, i, -1, -1)
-                xr = X[r] if r < N else arch[r - N]
-                F = Fv[i]
-                for j in range(D):
-                    U[i, j] = X[i, j] + ca2 * (xr[j] - X[i, j]) + F * (X[pm1, j] - X[pm2, j])
-        # G-TVP
-        nG = n_members[_G]
-        for a in range(nG):
-            i = members[_G, a]
-            draw_distinct(rng, nG, a, 2, pair)
-            x1 = members[_G, pair[0]]
-            x2 = members[_G, pair[1]]
-            gh = i % count
-            _keep_parent_mask(rng, row_perm[i] % D + 1, pos, keep)
-            for j in range(D):
-                if keep[j]:
-                    U[i, j] = X[i, j]
-                else:
-                    U[i, j] = gh_X[gh, j] + ca2 * (X[x1, j] - X[x2, j])
-
+        if n_members[_R] > 0:
+            _r_tvp(rng, X, f, arch, n_all, members, n_members[_R], Fv, row_perm, pr, ca1, U,
+                   rank_f, pos, keep)
+        if n_members[_L] > 0:
+            _l_tvp(rng, X, arch, n_all, members, n_members[_L], Fv, ca2, U, rot)
+        _g_tvp(rng, X, members, n_members[_G], gh_X, count, row_perm, ca2, U, pos, keep, pair)
         reinit_near_bounds(U, lb, ub, rng)
         nfev += evaluate_budget(problem, U, fu, nfev, max_nfev)
-
-        # population update: improvement counts, life-time archive, F memory, selection
-        n_good = 0
-        for i in range(N):
-            improved[i] = fu[i] < f[i]
-            if improved[i]:
-                n_imp[group[i]] += 1.0
-                good_F[n_good] = Fv[i]
-                good_w[n_good] = f[i] - fu[i]
-                n_good += 1
-        n_arch, head = fifo_archive_update(arch, n_arch, head, X, improved)
-        if n_good > 0:
-            m = weighted_lehmer_mean(good_F, good_w, n_good)
-            if np.isfinite(m):
-                mem[mem_pos] = m
-                mem_pos = (mem_pos + 1) % D
-        for i in range(N):
-            if improved[i]:
-                f[i] = fu[i]
-                for j in range(D):
-                    X[i, j] = U[i, j]
+        n_arch, head, mem_pos = _select(X, f, U, fu, group, n_imp, Fv, good_F, good_w,
+                                        improved, arch, n_arch, head, mem, mem_pos)
         gfit = update_best(gbest, gfit, U, fu)
-
-        # gbest history archive
-        b = 0
-        for i in range(1, N):
-            if f[i] < f[b]:
-                b = i
-        fb = f[b]
-        mean_h = 0.0
-        scale = abs(fb)
-        for h in range(count):
-            mean_h += gh_f[h]
-            scale = max(scale, abs(gh_f[h]))
-        mean_h /= count
-        member = False
-        for h in range(count):
-            if abs(gh_f[h] - fb) <= 1e-12 * scale:
-                member = True
-        if fb < mean_h and not member:
-            if count >= H:
-                w = 0
-                for h in range(1, count):
-                    if gh_f[h] > gh_f[w]:
-                        w = h
-            else:
-                w = count
-                count += 1
-            gh_f[w] = fb
-            gh_X[w] = X[b]
-
+        count = _gbest_history(X, f, gh_X, gh_f, count, H)
         history[t - 1] = gfit
         if nfev >= max_nfev or gfit <= target:
             break
