@@ -1,4 +1,4 @@
-"""The command line's shared edge checks (eosma._cli_io) and the joint-limit bounds of Chain."""
+"""The command line's shared edge checks (eosma.cli.io) and the joint-limit bounds of Chain."""
 
 import argparse
 import json
@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from eosma._cli_io import (
+from eosma.cli.io import (
     InputError,
     Parser,
     UsageError,

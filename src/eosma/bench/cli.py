@@ -8,7 +8,7 @@ import signal
 import sys
 from pathlib import Path
 
-from eosma._cli_io import file_name
+from eosma.cli.io import file_name
 
 
 def _algorithms(text: str) -> list[str]:
@@ -19,9 +19,9 @@ def _algorithms(text: str) -> list[str]:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from eosma._cli_io import check_out_dir, note
     from eosma.bench.runner import run_experiment
     from eosma.bench.spec import load_spec
+    from eosma.cli.io import check_out_dir, note
 
     if args.out is not None:
         check_out_dir(args.out, "--out")
@@ -63,10 +63,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from eosma._cli_io import InputError, check_out_dir
     from eosma.bench.errors import BenchError
     from eosma.bench.report import build_report
     from eosma.bench.store import FILENAME
+    from eosma.cli.io import InputError, check_out_dir
     from eosma.extras import MissingExtraError, require
 
     try:
@@ -87,9 +87,9 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from eosma._cli_io import InputError, check_out_dir
     from eosma.bench.compare import build_comparison
     from eosma.bench.errors import BenchError
+    from eosma.cli.io import InputError, check_out_dir
     from eosma.extras import MissingExtraError, require
 
     try:

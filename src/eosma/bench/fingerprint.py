@@ -21,9 +21,10 @@ from pathlib import Path
 
 NATIVE, PORTABLE = "native", "portable"
 #: Modules that only present stored results (reports, figures, command line), left out of
-#: the source hash so that changing them does not block a resume.
+#: the source hash so that changing them does not block a resume; a name ending in ``/`` is a
+#: folder (every module in it).
 PRESENTATION = frozenset({
-    "cli.py", "progress.py", "bench/cli.py", "bench/report.py", "bench/mo_report.py",
+    "cli/", "progress.py", "bench/cli.py", "bench/report.py", "bench/mo_report.py",
     "bench/figures.py", "bench/paper_tables.py", "bench/stats.py"})
 _LABELS = {"eosma": "eosma", "source": "source", "python": "Python", "numpy": "NumPy",
            "numba": "numba", "llvmlite": "llvmlite", "mode": "mode", "cpu_name": "CPU target",
@@ -38,7 +39,8 @@ def source_hash() -> str:
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix()
-        if rel not in PRESENTATION:
+        if rel not in PRESENTATION and not any(
+                rel.startswith(p) for p in PRESENTATION if p.endswith("/")):
             digest.update(rel.encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()[:16]
 

@@ -1,0 +1,202 @@
+"""``eosma simulate`` (solve from a start configuration and plot the motion) and ``eosma
+path`` (joint angles pose by pose along a Cartesian path), with the path's figure."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from eosma.cli.common import (
+    DEFAULT_ROBOT,
+    LISTED,
+    chain_of,
+    finite,
+    from_rad,
+    joint_values,
+    parse_target,
+    pyplot,
+    save_figure,
+    to_rad,
+)
+from eosma.cli.demo import DEMO_TARGET
+from eosma.cli.io import InputError, check_out_dir, json_text, note
+from eosma.cli.rows import csv_bool, read_rows_file, scale_rows, write_csv
+from eosma.extras import require
+
+PATH_STEPS = 200  # poses of a straight-line path by default
+MAX_PATH_STEPS = 10**7  # as eosma.ik.straight_line
+MAX_SIM_STEPS = 100_000  # samples of a simulated motion (each drawn in four figures)
+SIM_DURATION = (1e-3, 1e6)  # s: a motion's time (1 ms to 11 days)
+ERROR_FLOOR = 1e-17  # exact zeros drawn here on the log-scale error panel
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from eosma.ik import solve_ik
+    from eosma.trajectory import joint_trajectory, plot_trajectory
+
+    require("matplotlib", "simulate (its figures)")
+    out = check_out_dir(args.out, "--out")
+    chain = chain_of(args)
+    paper = args.urdf is None and chain.name == DEFAULT_ROBOT
+    if args.start is None:
+        if not paper:
+            raise InputError(f"give --start: {chain.dof} joint values")
+        start = chain.named_configurations["theta1"]
+    else:
+        start = joint_values(args.start, "--start", chain, args.angle_unit)
+    if args.target is None and args.matrix_json is None:
+        if not paper:
+            raise InputError("give the target: --target X Y Z [A B G] (with --quat, --rpy or "
+                             "--euler) or --matrix-json FILE")
+        target = np.array(DEMO_TARGET)  # P2-sim, the paper's simulation (m, rad)
+    else:
+        target = parse_target(args, chain)
+    extra = {"penalty": 1e-15} if args.method.upper() != "EOSMA-LM" else {}
+    try:
+        res = solve_ik(chain, target, method=args.method, seed=args.seed, q_ref=start, **extra)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    traj = joint_trajectory(chain, start, res.q, duration=args.duration, steps=args.steps)
+    files = plot_trajectory(traj, out, fmt=args.format,
+                            target=target[:3, 3] if target.ndim == 2 else target[:3])
+    traj.to_csv(out / "trajectory.csv")
+    distance = float(np.rad2deg(np.linalg.norm(res.q - start)))
+    print(f"{'success' if res.success else 'FAILED'}: {res.reason} ({res.method}, "
+          f"{res.time_s * 1e3:.1f} ms)")
+    print("start (deg): " + "  ".join(f"{v:.4f}" for v in np.rad2deg(start)))
+    print("goal  (deg): " + "  ".join(f"{v:.4f}" for v in np.rad2deg(res.q)))
+    rot = "n/a" if res.rotation_error is None else f"{res.rotation_error:.3e} rad"
+    print(f"joint distance {distance:.4f}°, position error {res.position_error:.3e} m, "
+          f"rotation error {rot}")
+    print(f"peak |q̇| {np.rad2deg(np.abs(traj.qd).max()):.2f} °/s, peak |q̈| "
+          f"{np.rad2deg(np.abs(traj.qdd).max()):.2f} °/s² over {args.duration:g} s")
+    print(f"wrote {out / 'trajectory.csv'} and " + ", ".join(str(f) for f in files))
+    return 0 if res.success else 1
+
+
+def _path_poses(args: argparse.Namespace, chain) -> np.ndarray:
+    """The poses of ``eosma path`` in m and rad: a straight line --start → --end in --steps
+    poses, or the rows of --poses-file."""
+    from eosma.ik import straight_line
+
+    if args.poses_file is not None:
+        if args.start is not None or args.end is not None:
+            raise InputError("give either --poses-file or --start and --end, not both")
+        if args.steps is not None:
+            raise InputError("--steps goes with --start and --end (a straight line)")
+        return scale_rows(read_rows_file(args.poses_file, "--poses-file"), args, chain,
+                           "--poses-file")
+    if args.start is None or args.end is None:
+        raise InputError("give the path: --start X Y Z A B G and --end X Y Z A B G, or "
+                         "--poses-file FILE")
+    steps = PATH_STEPS if args.steps is None else args.steps
+    ends = [scale_rows(finite(values, name)[None, :], args, chain, name)[0]
+            for name, values in (("--start", args.start), ("--end", args.end))]
+    return straight_line(ends[0], ends[1], steps)
+
+
+def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
+    if args.q0 is None:
+        return None
+    q0 = joint_values(args.q0, "--q0", chain, args.angle_unit)
+    if not chain.within_limits(q0):
+        note(f"--q0 lies outside {chain.name}'s joint limits")
+    return q0
+
+
+def _plot_path(res, path: Path, angle_unit: str) -> None:
+    """Joint angles along the path, and the position / rotation errors (log scale), with each
+    discontinuity as a vertical line."""
+    plt = pyplot()
+    x = np.arange(res.q.shape[0])
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.5, 5.6), dpi=150)
+    q = from_rad(res.q, angle_unit)
+    for j in range(q.shape[1]):
+        top.plot(x, q[:, j], lw=1.2, label=f"θ{j + 1}")
+    top.set_ylabel(f"joint angle ({'°' if angle_unit == 'deg' else 'rad'})")
+    top.legend(ncol=4, fontsize=7)
+    bottom.semilogy(x, np.maximum(res.position_error, ERROR_FLOOR), lw=1.2,
+                    label="position error (m)")
+    if np.isfinite(res.rotation_error).any():
+        bottom.semilogy(x, np.maximum(res.rotation_error, ERROR_FLOOR), lw=1.2,
+                        label="rotation error (rad)")
+    tol = res.settings.get("tol")
+    if tol:
+        bottom.axhline(tol, ls=":", color="grey", lw=1, label=f"tolerance {tol:g}")
+    for k, gap in enumerate(res.discontinuities):
+        for ax in (top, bottom):
+            ax.axvline(gap.index, color="crimson", lw=0.8, alpha=0.6,
+                       label="discontinuity" if k == 0 and ax is bottom else None)
+    bottom.set_xlabel("pose index")
+    bottom.set_ylabel("error")
+    bottom.legend(fontsize=7)
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    top.set_title(f"{len(x)} poses, {int(res.success.sum())} solved, "
+                  f"{len(res.discontinuities)} discontinuities")
+    save_figure(fig, path)
+
+
+def cmd_path(args: argparse.Namespace) -> int:
+    from eosma.ik import solve_ik, solve_path
+
+    require("matplotlib", "path (its figure)")
+    out = check_out_dir(args.out, "--out")
+    chain = chain_of(args)
+    poses = _path_poses(args, chain)
+    q0 = _path_q0(args, chain)
+    max_step = None if args.max_step is None else float(to_rad(args.max_step,
+                                                                 args.angle_unit))
+    seed, first = args.seed, None
+    if q0 is None:  # start on the branch the first pose's solve finds
+        try:
+            first = solve_ik(chain, poses[0], mode=args.mode, seed=args.seed)
+        except ValueError as exc:
+            raise InputError(f"pose 0: {exc}; give --q0") from None
+        q0, seed = first.q, first.seed
+        if not first.success:
+            note(f"pose 0 not reached ({first.reason}); the path starts from the best found")
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed)
+    unit = args.angle_unit
+    out.mkdir(parents=True, exist_ok=True)
+    csv_file, figure = out / "path.csv", out / f"path.{args.format}"
+    q = from_rad(res.q, unit).tolist()
+    write_csv(csv_file, ["index", "success", "position_error_m", "rotation_error_rad",
+                          "step_rad"] + [f"q{j + 1}" for j in range(chain.dof)],
+               ([i, csv_bool(res.success[i]), float(res.position_error[i]),
+                 float(res.rotation_error[i]), float(res.steps[i]), *q[i]]
+                for i in range(len(q))))
+    _plot_path(res, figure, unit)
+    solved = int(res.success.sum())
+    ok = res.continuous
+    if args.json:
+        print(json_text({
+            "robot": chain.name, "poses": len(q), "solved": solved, "continuous": ok,
+            "max_step_rad": res.max_step, "mode": res.mode, "seed": res.seed,
+            "time_s": res.time_s, "angle_unit": unit,
+            "q0": from_rad(np.asarray(q0), unit).tolist(),
+            "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
+            "discontinuities": [{"index": d.index, "reason": d.reason}
+                                for d in res.discontinuities],
+            "csv": str(csv_file), "figure": str(figure)}))
+        return 0 if ok else 1
+    step_unit = "°" if unit == "deg" else " rad"
+    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(q)} poses solved, "
+          f"{len(res.discontinuities)} discontinuities ({chain.name}, {res.mode} mode, seed "
+          f"{res.seed})")
+    if first is not None:
+        print(f"q0 from solving pose 0 ({first.found_from or 'not reached'}): "
+              + "  ".join(f"{v:.4f}" for v in from_rad(first.q, unit)))
+    if np.isfinite(res.steps).any():
+        print(f"max joint step {float(from_rad(res.max_step, unit)):.4g}{step_unit} (pose "
+              f"{int(np.nanargmax(res.steps))})")
+    for gap in res.discontinuities[:LISTED]:
+        print(f"  pose {gap.index}: {gap.reason}")
+    if len(res.discontinuities) > LISTED:
+        print(f"  … and {len(res.discontinuities) - LISTED} more (all in --json)")
+    print(f"wall {res.time_s * 1e3:.1f} ms" + ("" if first is None else
+                                              f" (+ {first.time_s * 1e3:.1f} ms for q0)"))
+    print(f"wrote {csv_file} and {figure}")
+    return 0 if ok else 1
