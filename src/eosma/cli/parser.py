@@ -52,7 +52,6 @@ def add_pose_args(p: argparse.ArgumentParser, required_orientation: bool = False
                         "{\"matrix\": …}); its translation in --length-unit")
 
 
-
 def build_parser() -> argparse.ArgumentParser:
     from eosma import __version__
 

@@ -46,6 +46,7 @@ def cmd_robots(args: argparse.Namespace) -> int:
         print(f"{'':<12} limits (rad): {limits}")
     return 0
 
+
 def _exact(value: float) -> str:
     """A float that reads back bit for bit, without an exponent (argparse takes "-1e-17" for
     an option)."""
