@@ -47,7 +47,7 @@ def part(module: str) -> str:
     top = names[1]
     if top in CORE:
         return "core"
-    if top in ("cli", "_cli_io") or module == "eosma.bench.cli":
+    if top == "cli" or module == "eosma.bench.cli":
         return "cli"
     return top
 
