@@ -15,7 +15,6 @@ import pytest
 import eosma
 from eosma.objectives import Problem
 from eosma.optim import get_algorithm, minimize
-from eosma.optim._random import stream_state
 from eosma.optim.baselines._de_ops import archive_insert, archive_trim
 from eosma.optim.baselines._shade_ops import (
     TERMINAL,
@@ -24,6 +23,7 @@ from eosma.optim.baselines._shade_ops import (
     sample_memory,
     update_memories,
 )
+from eosma.optim.rng import stream_state
 
 
 def state(seed=0):

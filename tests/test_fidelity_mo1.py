@@ -10,7 +10,6 @@ import pytest
 
 from eosma.objectives import Problem
 from eosma.optim import minimize_multi
-from eosma.optim._random import next_u64, rand, stream_state
 from eosma.optim.baselines._grid import (
     grid_create,
     grid_delete,
@@ -22,6 +21,7 @@ from eosma.optim.baselines.moalo import shrink_ratio, walk_state, walk_tables
 from eosma.optim.baselines.moda import dragonfly_move, swarm_weights
 from eosma.optim.baselines.mogwo import select_leaders
 from eosma.optim.indicators import igd
+from eosma.optim.rng import next_u64, rand, stream_state
 
 
 def _state(seed):

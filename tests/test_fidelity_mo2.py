@@ -7,13 +7,13 @@ import pytest
 
 from eosma.objectives import Problem
 from eosma.optim import minimize_multi
-from eosma.optim._random import rand, stream_state
 from eosma.optim.baselines.mompa import elite_from_archive, pareto_memory
 from eosma.optim.baselines.momvo import sorted_rates, white_hole, white_hole_table
 from eosma.optim.baselines.mosma import archive_merge, food_index, nds_weights
 from eosma.optim.baselines.mssa import salp_chain_move
 from eosma.optim.indicators import igd
 from eosma.optim.pareto import nondominated_mask
+from eosma.optim.rng import rand, stream_state
 
 
 def _state(seed=0):

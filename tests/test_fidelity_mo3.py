@@ -22,7 +22,7 @@ ETA = 20.0
 
 
 def _state(seed):
-    from eosma.optim._random import stream_state
+    from eosma.optim.rng import stream_state
 
     return stream_state(np.random.default_rng(seed))
 

@@ -9,9 +9,9 @@ from eosma.ik.pareto import PAPER_POSES, pareto_ik
 from eosma.ik.target import ik_problem
 from eosma.kinematics import get_robot
 from eosma.optim import minimize_multi
-from eosma.optim._random import stream_state
 from eosma.optim.indicators import hypervolume, igd, knee_point
 from eosma.optim.pareto import archive_update, congestion, nondominated_mask
+from eosma.optim.rng import stream_state
 
 
 def brute_nondominated(F):

@@ -36,8 +36,8 @@ from eosma.optim import (
     register_algorithm,
     registry,
 )
-from eosma.optim._ops import evaluate_budget, initial_evaluation, should_stop, update_best
-from eosma.optim._random import rand
+from eosma.optim.ops import evaluate_budget, initial_evaluation, should_stop, update_best
+from eosma.optim.rng import rand
 
 ROOT = Path(__file__).resolve().parents[1]
 SPHERE = Problem.test_function("sphere", 4)

@@ -25,7 +25,8 @@ NATIVE, PORTABLE = "native", "portable"
 #: folder (every module in it).
 PRESENTATION = frozenset({
     "cli/", "progress.py", "bench/cli.py", "bench/report.py", "bench/mo_report.py",
-    "bench/figures.py", "bench/paper_tables.py", "bench/stats.py"})
+    "bench/figures.py", "bench/paper_tables.py", "bench/stats.py", "bench/compare.py",
+    "bench/report_format.py"})
 _LABELS = {"eosma": "eosma", "source": "source", "python": "Python", "numpy": "NumPy",
            "numba": "numba", "llvmlite": "llvmlite", "mode": "mode", "cpu_name": "CPU target",
            "cpu_features": "CPU features"}

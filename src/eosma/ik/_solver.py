@@ -30,8 +30,8 @@ from eosma._loops import copy_vec, fill_vec
 from eosma.ik.lm_kernels import closest, converge, nearest, residual
 from eosma.kinematics._kernels import euler_eq26, fk_jacobian
 from eosma.objectives.ik_kernel import IK_POSE_GEODESIC, IK_POSITION
-from eosma.optim._random import rand
 from eosma.optim.eosma import eosma_kernel
+from eosma.optim.rng import rand
 
 # Outcome codes (``stats[:, STATUS]``)
 FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACHED, BAD_TARGET = \

@@ -13,9 +13,9 @@ from eosma.ik.paper_rule import seed_sequence
 from eosma.ik.target import as_target, ik_problem
 from eosma.kinematics import Chain, get_robot
 from eosma.optim import minimize_multi
-from eosma.optim._random import stream_state
 from eosma.optim.indicators import hypervolume, knee_point
 from eosma.optim.pareto import archive_update
+from eosma.optim.rng import stream_state
 from eosma.paper import MO_ARCHIVE, MO_BUDGET
 
 HYBRID = "MOEOSMA-LM"  # eosma's hybrid: MOEOSMA, then the front polish

@@ -9,10 +9,10 @@ signature::
 
 ``X0`` (N, D) is the initial population (its row count is the population size), ``params`` a
 float64 vector in the order of ``AlgorithmSpec.params``, ``rng`` the xoshiro256++ state of
-:mod:`eosma.optim._random` (drawn from the run's ``numpy.random.Generator``) for every random
+:mod:`eosma.optim.rng` (drawn from the run's ``numpy.random.Generator``) for every random
 draw. Rules every kernel keeps:
 
-* every objective evaluation goes through ``_ops.evaluate_budget`` (or the multi-objective
+* every objective evaluation goes through ``ops.evaluate_budget`` (or the multi-objective
   form) and is counted in ``nfev``, which never passes ``max_nfev``;
 * the run stops at the end of the iteration in which the budget is spent or the best fitness
   reaches ``target``;
@@ -21,7 +21,7 @@ draw. Rules every kernel keeps:
   before its main loop is counted in ``nfev`` but is no iteration; should the budget end there,
   ``nit`` is 0 and ``history`` holds that one best value;
 * points are repaired into [lb, ub] before they are evaluated, by the source algorithm's own
-  rule (clipping, midpoint, redraw: see ``_ops``).
+  rule (clipping, midpoint, redraw: see ``ops``).
 
 :func:`minimize` is the one Python entry point around them; it also runs the plain-Python
 ask/tell optimizers of :mod:`eosma.optim.ask_tell` under the same rules (not compiled, so
@@ -39,7 +39,7 @@ import numpy as np
 
 from eosma.checks import Param, real_array
 from eosma.objectives import Problem
-from eosma.optim._ops import INT_MAX
+from eosma.optim.ops import INT_MAX
 
 MAX_POP = 10**6  # population and archive rows: memory stays bounded
 MAX_ITER = 10**7  # a run keeps one best value per iteration (80 MB at most)

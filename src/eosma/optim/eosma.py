@@ -44,10 +44,10 @@ from numba import njit
 
 from eosma._loops import copy_mat, copy_vec
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, greedy_select, repair_midpoint, update_best
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale
+from eosma.optim.ops import evaluate_budget, greedy_select, repair_midpoint, update_best
+from eosma.optim.rng import rand, randint
 from eosma.paper import PRESETS, TABLE3
 
 

@@ -12,8 +12,6 @@ from typing import Any
 import numpy as np
 
 from eosma.objectives import Problem
-from eosma.optim._ops import INT_MAX
-from eosma.optim._random import stream_state
 from eosma.optim.base import (
     ARCHIVE_SIZE,
     MAX_NFEV,
@@ -25,7 +23,9 @@ from eosma.optim.base import (
     initial_population,
     param_vector,
 )
+from eosma.optim.ops import INT_MAX
 from eosma.optim.registry import get_algorithm
+from eosma.optim.rng import stream_state
 
 Seed = int | np.random.SeedSequence | np.random.Generator | None
 

@@ -34,8 +34,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_multi_budget, repair_midpoint
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale
 from eosma.optim.eosma import (
@@ -44,7 +42,9 @@ from eosma.optim.eosma import (
     eo_move,
     slime_move,
 )
+from eosma.optim.ops import evaluate_multi_budget, repair_midpoint
 from eosma.optim.pareto import all_finite, archive_update, dominates
+from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.optim._random import rand
+from eosma.optim.rng import rand
 
 
 @njit(cache=True, inline="always")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.optim._random import rand, randint, randn
+from eosma.optim.rng import rand, randint, randn
 
 
 # ---------------------------------------------------------------- index drawing

@@ -35,8 +35,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.optim._random import randint
 from eosma.optim.pareto import all_finite, compact, nondominated_mask, roulette
+from eosma.optim.rng import randint
 
 
 @njit(cache=True)

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from eosma.optim._random import rand
+from eosma.optim.rng import rand
 
 _EPS = 1.0e-14  # Deb's code: parents closer than this are copied
 

@@ -27,8 +27,8 @@ import numpy as np
 from numba import njit
 
 from eosma._loops import stable_argsort
-from eosma.optim._random import randint
 from eosma.optim.baselines._de_ops import cauchy_positive, normal_clipped, weighted_lehmer_mean
+from eosma.optim.rng import randint
 
 TERMINAL = -1.0  # ⊥ of an M_CR slot
 

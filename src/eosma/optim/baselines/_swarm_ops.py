@@ -11,12 +11,12 @@ import math
 import numpy as np
 from numba import njit
 
-from eosma.optim._random import randint, randn
+from eosma.optim.rng import randint, randn
 
 
 @njit(cache=True)
 def mantegna_sigma(beta):
-    """σ_u of Mantegna's algorithm for a Lévy step of index ``beta`` (as ``_ops.levy_flight``)."""
+    """σ_u of Mantegna's algorithm for a Lévy step of index ``beta`` (as ``ops.levy_flight``)."""
     num = math.gamma(1.0 + beta) * math.sin(math.pi * beta / 2.0)
     den = math.gamma((1.0 + beta) / 2.0) * beta * 2.0 ** ((beta - 1.0) / 2.0)
     return (num / den) ** (1.0 / beta)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from eosma.optim._random import rand
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

@@ -50,9 +50,9 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, should_stop, update_best
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import evaluate_budget, should_stop, update_best
+from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)

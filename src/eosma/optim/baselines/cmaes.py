@@ -63,10 +63,10 @@ from numba import njit
 
 from eosma._loops import stable_argsort
 from eosma.checks import Param
-from eosma.optim._ops import clip_row, evaluate_budget, initial_evaluation, update_best
-from eosma.optim._random import rand, randn
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._cma_ops import decompose, from_box, should_restart, strategy, to_box
+from eosma.optim.ops import clip_row, evaluate_budget, initial_evaluation, update_best
+from eosma.optim.rng import rand, randn
 
 _END, _RESTART = 1, 0
 

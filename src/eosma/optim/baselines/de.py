@@ -25,15 +25,15 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import (
+from eosma.optim.base import AlgorithmSpec
+from eosma.optim.baselines._de_ops import rand1_bin
+from eosma.optim.ops import (
     evaluate_budget,
     greedy_select,
     initial_evaluation,
     reinit_out_of_bounds,
     update_best,
 )
-from eosma.optim.base import AlgorithmSpec
-from eosma.optim.baselines._de_ops import rand1_bin
 
 
 @njit(cache=True)

@@ -22,9 +22,9 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_budget, should_stop
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders
+from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop
 
 
 @njit(cache=True)

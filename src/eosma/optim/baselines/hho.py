@@ -40,9 +40,9 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_budget, should_stop, update_best
-from eosma.optim._random import rand, randint, randn
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.rng import rand, randint, randn
 
 # run-average share of hawks in a rapid dive: P(|E| < 1)/2 averaged over t, = (ln 2 + 1)/4
 _P_DIVE = (math.log(2.0) + 1.0) / 4.0

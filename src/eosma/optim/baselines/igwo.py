@@ -29,16 +29,16 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import (
+from eosma.optim.base import AlgorithmSpec
+from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders
+from eosma.optim.ops import (
     evaluate_budget,
     initial_evaluation,
     repair_midpoint,
     should_stop,
     update_best,
 )
-from eosma.optim._random import permutation, rand, randint
-from eosma.optim.base import AlgorithmSpec
-from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders
+from eosma.optim.rng import permutation, rand, randint
 
 
 @njit(cache=True)

@@ -54,8 +54,6 @@ from numba import njit
 
 from eosma._loops import stable_argsort
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, initial_evaluation, repair_midpoint, update_best
-from eosma.optim._random import rand, randint
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._de_ops import archive_insert, archive_trim, index_excluding
 from eosma.optim.baselines._shade_ops import (
@@ -68,6 +66,8 @@ from eosma.optim.baselines._shade_ops import (
     shrink_population,
     update_memories,
 )
+from eosma.optim.ops import evaluate_budget, initial_evaluation, repair_midpoint, update_best
+from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)

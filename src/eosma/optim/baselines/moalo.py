@@ -54,10 +54,10 @@ import numpy as np
 from numba import njit, uint64
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import next_u64, rand, randint
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import archive_update, select_leader
+from eosma.optim.rng import next_u64, rand, randint
 
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
 

@@ -47,10 +47,10 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_multi_budget, levy_flight, uniform_population
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import evaluate_multi_budget, levy_flight, uniform_population
 from eosma.optim.pareto import archive_update, roulette, select_leader
+from eosma.optim.rng import rand
 
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
 

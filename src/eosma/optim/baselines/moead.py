@@ -50,12 +50,12 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import randint
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._nds import first_front
 from eosma.optim.baselines._sbx import polynomial_mutation, sbx
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import all_finite
+from eosma.optim.rng import randint
 
 
 @njit(cache=True)

@@ -38,8 +38,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._grid import (
     grid_create,
@@ -48,6 +46,8 @@ from eosma.optim.baselines._grid import (
     grid_select,
     merge_nondominated,
 )
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

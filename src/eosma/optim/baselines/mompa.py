@@ -42,10 +42,10 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import mantegna_sigma
 from eosma.optim.baselines.mpa import fads_effect, mpa_schedule, prey_move
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import archive_update, dominates, select_leader
 
 

@@ -51,10 +51,10 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import archive_update, select_leader
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

@@ -47,8 +47,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._grid import (
     grid_create,
@@ -57,7 +55,9 @@ from eosma.optim.baselines._grid import (
     grid_select,
     merge_nondominated,
 )
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import all_finite, dominates, nondominated_mask
+from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True, inline="always")

@@ -69,8 +69,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._nds import (
     crowding_by_front,
@@ -79,7 +77,9 @@ from eosma.optim.baselines._nds import (
     first_front,
 )
 from eosma.optim.baselines.sma import approach_food, draw_weights, relocate, sma_coefficients
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import all_finite
+from eosma.optim.rng import rand, randint
 
 _EPS = np.finfo(np.float64).eps
 _LEADER_FRACTION = 0.1

@@ -35,10 +35,10 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_budget, update_best
-from eosma.optim._random import rand, randn
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import levy_scalar, mantegna_sigma, permute_into
+from eosma.optim.ops import clip_bounds, evaluate_budget, update_best
+from eosma.optim.rng import rand, randn
 
 
 @njit(cache=True)

@@ -19,7 +19,7 @@ Choices where the paper is silent or ambiguous, each following the authors' MATL
   random vectors per ray. Ray i ≥ 2 follows ray i − 1's current position (not its new one);
   ray 1 follows the best (or the random point).
 * SpaceBound: a coordinate outside the box is redrawn uniformly inside it
-  (``_ops.reinit_out_of_bounds``), for both batches.
+  (``ops.reinit_out_of_bounds``), for both batches.
 * Each batch is kept by greedy selection (strictly better replaces). The best ray is updated
   once, at the end of the iteration, so the somersault of Eq. 8 pivots on the best of the
   previous iteration; in Eq. 8, r2 and r3 are one number each per ray (``rand*BestX -
@@ -36,9 +36,9 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, greedy_select, reinit_out_of_bounds, update_best
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import evaluate_budget, greedy_select, reinit_out_of_bounds, update_best
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

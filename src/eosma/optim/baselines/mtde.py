@@ -57,8 +57,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, initial_evaluation, update_best
-from eosma.optim._random import permutation, randint
 from eosma.optim.base import MAX_ITER, MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._de_ops import (
     cauchy_positive,
@@ -69,6 +67,8 @@ from eosma.optim.baselines._de_ops import (
     shuffle,
     weighted_lehmer_mean,
 )
+from eosma.optim.ops import evaluate_budget, initial_evaluation, update_best
+from eosma.optim.rng import permutation, randint
 
 _R, _L, _G = 0, 1, 2
 

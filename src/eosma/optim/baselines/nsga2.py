@@ -43,8 +43,6 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_multi_budget
-from eosma.optim._random import permutation, rand
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._nds import (
     crowding_by_front,
@@ -52,7 +50,9 @@ from eosma.optim.baselines._nds import (
     first_front,
 )
 from eosma.optim.baselines._sbx import polynomial_mutation, sbx
+from eosma.optim.ops import clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import all_finite
+from eosma.optim.rng import permutation, rand
 
 
 @njit(cache=True)

@@ -42,10 +42,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.optim._ops import clip_bounds, evaluate_budget
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import first_min
+from eosma.optim.ops import clip_bounds, evaluate_budget
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

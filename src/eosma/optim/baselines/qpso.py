@@ -41,9 +41,9 @@ import numpy as np
 from numba import njit
 
 from eosma.checks import Param
-from eosma.optim._ops import evaluate_budget, should_stop
-from eosma.optim._random import rand
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import evaluate_budget, should_stop
+from eosma.optim.rng import rand
 
 
 @njit(cache=True)

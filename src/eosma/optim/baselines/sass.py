@@ -60,14 +60,6 @@ from numba import njit
 
 from eosma._loops import stable_argsort
 from eosma.checks import Param
-from eosma.optim._ops import (
-    evaluate_budget,
-    initial_evaluation,
-    repair_midpoint,
-    uniform_population,
-    update_best,
-)
-from eosma.optim._random import rand, randint
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._de_ops import (
     archive_trim,
@@ -87,6 +79,14 @@ from eosma.optim.baselines._shade_ops import (
     shrink_population,
     update_memories,
 )
+from eosma.optim.ops import (
+    evaluate_budget,
+    initial_evaluation,
+    repair_midpoint,
+    uniform_population,
+    update_best,
+)
+from eosma.optim.rng import rand, randint
 
 _THETA = 1e-12  # the code's rotation parameter of its orthogonal matrix
 

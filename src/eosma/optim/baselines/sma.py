@@ -40,9 +40,9 @@ from numba import njit
 
 from eosma._loops import stable_argsort
 from eosma.checks import Param
-from eosma.optim._ops import clip_bounds, evaluate_budget, update_best
-from eosma.optim._random import rand, randint
 from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import clip_bounds, evaluate_budget, update_best
+from eosma.optim.rng import rand, randint
 
 _EPS = np.finfo(np.float64).eps
 

@@ -29,15 +29,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from eosma.optim._ops import (
+from eosma.optim.base import AlgorithmSpec
+from eosma.optim.ops import (
     clip_bounds,
     evaluate_budget,
     greedy_select,
     initial_evaluation,
     update_best,
 )
-from eosma.optim._random import rand, randint
-from eosma.optim.base import AlgorithmSpec
+from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)

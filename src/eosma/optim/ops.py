@@ -1,5 +1,6 @@
 """Compiled building blocks shared by every algorithm: budgeted evaluation, bound repair,
-greedy selection, best tracking, Lévy flights and opposition. Written once, used by all."""
+greedy selection, best tracking, Lévy flights and opposition. Written once, used by all, and
+public: a kernel of your own (docs/extending.md) builds on them too."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from eosma.objectives.dispatch import evaluate, evaluate_multi
-from eosma.optim._random import rand, randn
+from eosma.optim.rng import rand, randn
 
 INT_MAX = np.iinfo(np.int64).max
 

@@ -4,7 +4,8 @@
 Inside numba, a NumPy Generator draw costs about 6 ns (an indirect call per number); this
 inlined generator costs about 1 ns, and a solve draws half a million numbers. Every kernel
 gets its state from the run's Generator (:func:`stream_state`), so one seed still fixes
-everything, and the same seed gives the same numbers in any process.
+everything, and the same seed gives the same numbers in any process. Public: a kernel of your
+own (docs/extending.md) draws from it too.
 """
 
 from __future__ import annotations
