@@ -16,17 +16,22 @@ INT_MAX = np.iinfo(np.int64).max
 
 
 @njit(cache=True, inline="always")
+def budget_rows(P, nfev, max_nfev):
+    """How many of ``P`` rows the evaluation budget still allows (0 … P)."""
+    return min(max(max_nfev - nfev, 0), P)
+
+
+@njit(cache=True, inline="always")
 def evaluate_budget(problem, X, f, nfev, max_nfev):
     """Evaluate as many rows of X as the budget allows; the rest get +inf.
 
     Returns the number of evaluations made, so that ``nfev`` never passes ``max_nfev``.
     """
     P = X.shape[0]
-    room = max_nfev - nfev
-    if room >= P:
+    n = budget_rows(P, nfev, max_nfev)
+    if n == P:
         evaluate(problem, X, f)
         return P
-    n = max(room, 0)
     if n > 0:
         evaluate(problem, X[:n], f[:n])
     for i in range(n, P):
@@ -38,11 +43,10 @@ def evaluate_budget(problem, X, f, nfev, max_nfev):
 def evaluate_multi_budget(problem, X, F, nfev, max_nfev):
     """Multi-objective form of :func:`evaluate_budget` (rows past the budget get +inf)."""
     P = X.shape[0]
-    room = max_nfev - nfev
-    if room >= P:
+    n = budget_rows(P, nfev, max_nfev)
+    if n == P:
         evaluate_multi(problem, X, F)
         return P
-    n = max(room, 0)
     if n > 0:
         evaluate_multi(problem, X[:n], F[:n])
     for i in range(n, P):
@@ -164,6 +168,21 @@ def opposite_points(X, lb, ub):
 def should_stop(nfev, max_nfev, g_f, target):
     """True once the budget is spent or the best fitness has reached the target."""
     return nfev >= max_nfev or g_f <= target
+
+
+@njit(cache=True, inline="always")
+def record_and_stop(history, t, g_f, nfev, max_nfev, target):
+    """The tail of every single-objective iteration ``t`` (0-based): history[t] = the best
+    fitness so far; True when the run stops there (:func:`should_stop`)."""
+    history[t] = g_f
+    return nfev >= max_nfev or g_f <= target
+
+
+@njit(cache=True, inline="always")
+def archive_buffers(capacity, N, D, M):
+    """The (X, F) buffers of a multi-objective archive of ``capacity`` members, with room for
+    a population of ``N`` merged into it."""
+    return np.empty((capacity + N, D)), np.empty((capacity + N, M))
 
 
 @njit(cache=True)
