@@ -2,6 +2,7 @@
 
 import eosma
 from eosma import _cache
+from tests.support.paths import ROOT
 
 
 def test_the_cache_folder_is_keyed_by_version_and_kernel_code(monkeypatch, tmp_path):
@@ -31,7 +32,6 @@ def test_numba_caches_in_that_folder():
 
 def test_the_version_is_the_packages():
     import tomllib
-    from pathlib import Path
 
-    pyproject = Path(__file__).resolve().parents[1] / "pyproject.toml"
+    pyproject = ROOT / "pyproject.toml"
     assert tomllib.loads(pyproject.read_text())["project"]["version"] == eosma.__version__
