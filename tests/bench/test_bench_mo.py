@@ -148,6 +148,7 @@ def test_bad_specs(data, message):
 
 
 # ---------------------------------------------------------------------- runs and store
+@pytest.mark.slow
 def test_run_stores_every_task_once(spec, bench_dir):
     rows = content(bench_dir)
     tasks = all_tasks(spec, make_targets(spec))
@@ -179,6 +180,7 @@ def test_run_stores_every_task_once(spec, bench_dir):
     assert (again.done_before, again.done_now) == (N_TASKS, 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("error", [KeyboardInterrupt, RuntimeError])
 def test_interrupted_run_resumes_to_the_same_store(spec, bench_dir, tmp_path, error):
     def stop_after_three(n_stored: int) -> None:
@@ -248,6 +250,7 @@ def test_paper_table8_as_printed():
 
 
 # ---------------------------------------------------------------------- report
+@pytest.mark.slow
 def test_report_matches_the_store(bench_dir):
     with Store.open(bench_dir) as store:
         rows = store.results()

@@ -17,6 +17,9 @@ from eosma.bench.store import FILENAME, Store
 from eosma.cli import main
 from tests.support.helpers import stored_content
 
+pytestmark = pytest.mark.slow  # every test here runs for seconds
+
+
 TINY = ('name = "tiny"\nmode = "pose"\nseed = 7\nruns = 2\npop_size = 12\nmax_iter = 30\n'
         'algorithms = ["EOSMA"]\n[targets]\ncount = 2\n')
 

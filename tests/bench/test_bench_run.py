@@ -182,6 +182,7 @@ def resume_and_check(spec, out, kept: int) -> None:
         assert alone["q"].tolist() == rows[key]["q"]
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_the_cli_and_a_rerun_resumes(tmp_path):
     proc, spec, out = start_cli_and_wait(tmp_path)
     os.kill(proc.pid, signal.SIGINT)  # the parent only; its workers ignore SIGINT anyway
@@ -195,6 +196,7 @@ def test_ctrl_c_stops_the_cli_and_a_rerun_resumes(tmp_path):
     resume_and_check(spec, out, kept)
 
 
+@pytest.mark.slow
 def test_killed_run_loses_nothing_stored(tmp_path):
     proc, spec, out = start_cli_and_wait(tmp_path)
     os.killpg(proc.pid, signal.SIGKILL)  # parent and workers, no clean-up at all

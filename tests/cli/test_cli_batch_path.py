@@ -205,6 +205,7 @@ def line_ends(panda):
     return start, end
 
 
+@pytest.mark.slow
 def test_path_straight_line(capsys, tmp_path, panda):
     start, end = line_ends(panda)
     out = tmp_path / "path-out"

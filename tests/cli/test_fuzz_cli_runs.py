@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -26,6 +27,9 @@ from tests.cli.fuzz_values import (  # noqa: F401 (files and report are fixtures
     report,
 )
 from tests.cli.harness import Run, run_cli
+
+pytestmark = pytest.mark.slow  # every test here runs for seconds
+
 
 LINE = ["--start", "0.5", "-0.75", "0.75", "0", "0", "0", "--end", "0.5", "-0.7", "0.75", "0",
         "0", "0"]  # a straight line paper7dof follows (P2-sim, 5 cm along y)

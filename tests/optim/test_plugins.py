@@ -402,6 +402,7 @@ def test_broken_entry_point_is_skipped_with_a_warning(installed):
     assert get_algorithm("MYALGO").name == "myalgo"
 
 
+@pytest.mark.slow
 def test_installed_package_in_solve_ik_and_bench(plugin_site, tmp_path):
     (tmp_path / "study.toml").write_text(textwrap.dedent("""\
         name = "plugin-study"

@@ -103,6 +103,7 @@ def _pycma_run(cma, problem, lam, sigma0, budget, rng):
     return best
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, budget", [("sphere", 6000), ("rosenbrock", 10_000),
                                           ("rastrigin", 6000)])
 def test_final_fitness_agrees_with_pycma(name, budget):
