@@ -2,46 +2,12 @@
 behaviour that follows from the source's equations (and its authors' code) and would break if
 one of them were implemented otherwise."""
 
-import itertools
 
-import numpy as np
 import pytest
 
 import eosma
-from eosma.objectives import Problem
 from eosma.optim import minimize
-
-
-def recorder(dim, bound):
-    """A sphere on [−bound, bound]^dim that keeps every batch it is asked to evaluate."""
-    batches = []
-
-    def sphere(X):
-        batches.append(X.copy())
-        return np.sum(X * X, axis=1)
-
-    return Problem.from_callable(sphere, np.full(dim, -bound), np.full(dim, bound)), batches
-
-
-def central(n, dim, seed, scale=1.0):
-    return np.random.default_rng(seed).uniform(-scale, scale, (n, dim))
-
-
-def is_rand1_mutant(u, P, exclude, F=0.5, mask=None):
-    """u (on ``mask``) equals P[r1] + F·(P[r2] − P[r3]) for distinct r1, r2, r3 ≠ exclude."""
-    mask = np.ones(u.shape, bool) if mask is None else mask
-    others = [k for k in range(len(P)) if k != exclude]
-    for r1, r2, r3 in itertools.permutations(others, 3):
-        v = P[r1] + F * (P[r2] - P[r3])
-        if np.allclose(u[mask], v[mask], rtol=0, atol=1e-12):
-            return True
-    return False
-
-
-def pose_targets(n, seed):
-    arm = eosma.get_robot("paper7dof")
-    rng = np.random.default_rng(seed)
-    return [arm.fk(arm.random_q(rng)) for _ in range(n)]
+from tests.optim.fidelity.common import central, is_rand1_mutant, pose_targets, recorder
 
 
 # ---------------------------------------------------------------- DE

@@ -2,14 +2,9 @@
 behaviour that follows from the source's equations (and its authors' code) and would break if
 one of them were implemented otherwise."""
 
-import numpy as np
 
 from eosma.objectives import Problem
-from eosma.optim import minimize
-
-
-def _runs(problem, method, seeds, **kw):
-    return np.array([minimize(problem, method, seed=s, **kw).fun for s in seeds])
+from tests.optim.fidelity.common import runs
 
 
 def test_eo_sphere_f1_matches_the_paper():
@@ -17,5 +12,5 @@ def test_eo_sphere_f1_matches_the_paper():
     30 particles, 500 iterations, defaults a1 = 2, a2 = 1, GP = 0.5): mean 3.32e-40. Our mean
     of four runs must be of that order (within a factor 100 either way)."""
     problem = Problem.test_function("sphere", 30)
-    vals = _runs(problem, "EO", range(4), pop_size=30, max_iter=500)
+    vals = runs(problem, "EO", range(4), pop_size=30, max_iter=500)
     assert 3.32e-42 < vals.mean() < 3.32e-38

@@ -2,22 +2,8 @@
 or a behaviour that follows from the source's equations (and its authors' code) and would break
 if one of them were implemented otherwise."""
 
-import numpy as np
-import pytest
 
-import eosma
-
-
-@pytest.fixture(scope="module")
-def ik_targets():
-    arm = eosma.get_robot("paper7dof")
-    rng = np.random.default_rng(7)
-    return [arm.fk(arm.random_q(rng))[:3, 3] for _ in range(6)]
-
-
-def ik_fitness(targets, method, **params):
-    return np.array([eosma.solve_ik("paper7dof", t, method=method, seed=k, max_failures=1,
-                                    **params).fitness for k, t in enumerate(targets)])
+from tests.optim.fidelity.common import ik_fitness
 
 
 def test_gbo_solves_every_table5_target(ik_targets):

@@ -11,13 +11,11 @@ from eosma.optim.baselines._grid import (
     grid_select,
     member_probabilities,
 )
-from eosma.optim.rng import stream_state
+from tests.optim.fidelity.common import state
 
 F4 = np.array([[0.0, 4.0], [1.0, 3.0], [2.0, 2.0], [4.0, 0.0]])
 
 
-def _state(seed):
-    return stream_state(np.random.default_rng(seed))
 
 
 def test_grid_cells_by_hand():
@@ -49,7 +47,7 @@ def test_leader_probabilities_by_hand():
     w = np.array([2.0**-4, 1.0, 1.0])  # β = 4, power
     p_pow = np.array([w[0] / 2, w[0] / 2, 1.0, 1.0]) / w.sum()
     np.testing.assert_allclose(member_probabilities(idx, 4, act, 4.0, True), p_pow)
-    rng = _state(0)
+    rng = state(0)
     n = 40_000
     counts = np.bincount([grid_select(idx, 4, act, 2.0, False, rng) for _ in range(n)],
                          minlength=4)
@@ -63,7 +61,7 @@ def test_deletion_recounts_occupancy():
     4, 2, 1 members, three deletions at a steep γ = 30: the first two hit cell 0 (4, then 3
     members), the third hits cell 0 or 1 (2 members each) about equally. Weights computed once
     would take all three from cell 0."""
-    rng = _state(1)
+    rng = state(1)
     outcomes = set()
     for _ in range(60):
         AX = np.zeros((7, 1))

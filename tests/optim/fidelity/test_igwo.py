@@ -2,24 +2,10 @@
 hand, or a behaviour that follows from the source's equations (and its authors' code) and would
 break if one of them were implemented otherwise."""
 
-import numpy as np
-import pytest
 
-import eosma
 from eosma.objectives import Problem
 from eosma.optim import minimize
-
-
-@pytest.fixture(scope="module")
-def ik_targets():
-    arm = eosma.get_robot("paper7dof")
-    rng = np.random.default_rng(7)
-    return [arm.fk(arm.random_q(rng))[:3, 3] for _ in range(6)]
-
-
-def ik_fitness(targets, method, **params):
-    return np.array([eosma.solve_ik("paper7dof", t, method=method, seed=k, max_failures=1,
-                                    **params).fitness for k, t in enumerate(targets)])
+from tests.optim.fidelity.common import ik_fitness
 
 
 def test_igwo_evaluates_2n_per_iteration_and_matches_table5(ik_targets):

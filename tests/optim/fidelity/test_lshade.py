@@ -24,21 +24,13 @@ from eosma.optim.baselines._shade_ops import (
     update_memories,
 )
 from eosma.optim.rng import stream_state
+from tests.optim.fidelity.common import recorder
 
 
 def state(seed=0):
     return stream_state(np.random.default_rng(seed))
 
 
-def recorder(dim, bound, f=lambda X: np.sum(X * X, axis=1)):
-    """A problem on [−bound, bound]^dim that keeps every batch it is asked to evaluate."""
-    batches = []
-
-    def fun(X):
-        batches.append(X.copy())
-        return f(X)
-
-    return Problem.from_callable(fun, np.full(dim, -bound), np.full(dim, bound)), batches
 
 
 def paper_size(n_init, nfe, max_nfe, n_min=4):

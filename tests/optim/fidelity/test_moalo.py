@@ -8,23 +8,8 @@ import pytest
 from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines.moalo import shrink_ratio, walk_state, walk_tables
-from eosma.optim.rng import next_u64, stream_state
-
-
-def _state(seed):
-    return stream_state(np.random.default_rng(seed))
-
-
-def _zdt(kind, n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        h = 1 - np.sqrt(X[:, 0] / g) if kind == 1 else 1 - (X[:, 0] / g) ** 2
-        return np.column_stack([X[:, 0], g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
+from eosma.optim.rng import next_u64
+from tests.optim.fidelity.common import state, zdt
 
 
 def test_moalo_walk_matches_bit_by_bit_simulation():
@@ -32,7 +17,7 @@ def test_moalo_walk_matches_bit_by_bit_simulation():
     walk rebuilt step by step from the same random words (value after s steps, min, max)."""
     net, lo, hi = walk_tables()
     for T, s in [(1, 0), (7, 3), (8, 8), (100, 0), (100, 37), (1000, 999), (203, 200)]:
-        st = _state(T + s)
+        st = state(T + s)
         replay = st.copy()
         xs, mn, mx = walk_state(st, T, s, net, lo, hi)
         words = [int(next_u64(replay)) for _ in range((T + 63) // 64)]
@@ -81,6 +66,6 @@ def test_moalo_ants_stay_within_the_shrinking_trap():
 def test_moalo_evaluates_once_per_iteration():
     """MALO.m evaluates the ants at the start of each iteration, with no separate initial
     evaluation: N points per iteration, N·T in all."""
-    problem, seen = _zdt(1)
+    problem, seen = zdt(1)
     res = minimize_multi(problem, "MOALO", seed=0, pop_size=25, max_iter=12)
     assert [len(b) for b in seen] == [25] * 12 and res.nfev == 300 and res.nit == 12

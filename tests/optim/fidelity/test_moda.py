@@ -5,15 +5,11 @@ one of them were implemented otherwise."""
 import numpy as np
 import pytest
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines.moda import dragonfly_move, swarm_weights
 from eosma.optim.indicators import igd
-from eosma.optim.rng import rand, stream_state
-
-
-def _state(seed):
-    return stream_state(np.random.default_rng(seed))
+from eosma.optim.rng import rand
+from tests.optim.fidelity.common import state, zdt, zdt_front
 
 
 def _swarm():
@@ -27,21 +23,8 @@ def _swarm():
     return X, DX
 
 
-def _zdt(kind, n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        h = 1 - np.sqrt(X[:, 0] / g) if kind == 1 else 1 - (X[:, 0] / g) ** 2
-        return np.column_stack([X[:, 0], g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
 
 
-def _front(kind):
-    x = np.linspace(0, 1, 500)
-    return np.column_stack([x, 1 - np.sqrt(x) if kind == 1 else 1 - x**2])
 
 
 def test_moda_weights_by_hand():
@@ -72,7 +55,7 @@ def test_moda_step_with_food_in_reach_by_hand():
     step = s * S + a * A + c * C + f * (food - X[0]) + e * (enemy + X[0]) + w * DX[0]
     step = np.clip(step, -vmax, vmax)
     want = np.clip(X[0] + step, lb, ub)
-    nn = dragonfly_move(_state(5), X, DX, 0, food, enemy, r, vmax, lb, ub, w, s, a, c, f, e)
+    nn = dragonfly_move(state(5), X, DX, 0, food, enemy, r, vmax, lb, ub, w, s, a, c, f, e)
     assert nn == 2
     np.testing.assert_allclose(DX[0], step)
     np.testing.assert_allclose(X[0], want)
@@ -87,7 +70,7 @@ def test_moda_step_with_food_out_of_reach():
     r = np.full(3, 0.2)
     vmax = np.full(3, 0.1)
     far = np.array([0.0, 1.0, 0.0])
-    st = _state(6)
+    st = state(6)
     ref = st.copy()
     nb = X[[1, 2]]
     S = np.sum(X[0] - nb, axis=0)
@@ -112,7 +95,7 @@ def test_moda_demo_zdt1_and_zdt2():
     N evaluations per iteration, none before the loop. IGD < 0.1 on ZDT1 and ZDT2 (measured
     here 0.04-0.06 on ZDT1)."""
     for kind in (1, 2):
-        problem, seen = _zdt(kind)
+        problem, seen = zdt(kind)
         res = minimize_multi(problem, "MODA", seed=2, pop_size=100, max_iter=100)
         assert [len(b) for b in seen] == [100] * 100 and res.nfev == 10_000
-        assert igd(res.F, _front(kind)) < 0.1
+        assert igd(res.F, zdt_front(kind)) < 0.1

@@ -4,35 +4,13 @@ if one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines._grid import (
     member_probabilities,
 )
 from eosma.optim.baselines.mogwo import select_leaders
 from eosma.optim.indicators import igd
-from eosma.optim.rng import stream_state
-
-
-def _state(seed):
-    return stream_state(np.random.default_rng(seed))
-
-
-def _zdt(kind, n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        h = 1 - np.sqrt(X[:, 0] / g) if kind == 1 else 1 - (X[:, 0] / g) ** 2
-        return np.column_stack([X[:, 0], g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
-
-
-def _front(kind):
-    x = np.linspace(0, 1, 500)
-    return np.column_stack([x, 1 - np.sqrt(x) if kind == 1 else 1 - x**2])
+from tests.optim.fidelity.common import state, zdt, zdt_front
 
 
 def test_mogwo_leaders_exclude_each_other():
@@ -41,7 +19,7 @@ def test_mogwo_leaders_exclude_each_other():
     members alpha comes from the whole archive, with one all three coincide."""
     idx = np.array([0, 0, 0, 5, 7], dtype=np.int64)
     act = np.ones(5, dtype=np.bool_)
-    rng = _state(2)
+    rng = state(2)
     n = 30_000
     joint = np.zeros((5, 5))
     for _ in range(n):
@@ -65,7 +43,7 @@ def test_mogwo_demo_zdt1_and_budget():
     the MOGWO/MODA/MOALO demos (100 agents, 100 iterations, archive 100) on ZDT1 and ZDT2,
     5 variables: IGD < 0.03 (measured here 0.010-0.015)."""
     for kind in (1, 2):
-        problem, seen = _zdt(kind)
+        problem, seen = zdt(kind)
         res = minimize_multi(problem, "MOGWO", seed=1, pop_size=100, max_iter=100)
         assert [len(b) for b in seen] == [100] * 101 and res.nfev == 10_100
-        assert igd(res.F, _front(kind)) < 0.03
+        assert igd(res.F, zdt_front(kind)) < 0.03

@@ -4,24 +4,9 @@ one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines.mompa import elite_from_archive, pareto_memory
-from eosma.optim.rng import stream_state
-
-
-def _state(seed=0):
-    return stream_state(np.random.default_rng(seed))
-
-
-def _recording(f, n, lb=0.0, ub=1.0):
-    seen = []
-
-    def g(X):
-        seen.append(X.copy())
-        return f(X)
-
-    return Problem.from_callable(g, np.full(n, lb), np.full(n, ub), n_obj=2), seen
+from tests.optim.fidelity.common import recording_mo, state
 
 
 def test_mompa_memory_by_dominance():
@@ -42,7 +27,7 @@ def test_mompa_elite_rows_by_inverse_congestion():
     AX = np.array([[0.0], [1.0], [2.0], [9.0]])
     ranks = np.array([1, 1, 2, 7])
     elite = np.empty((40_000, 1))
-    elite_from_archive(AX, 3, ranks, _state(5), elite)
+    elite_from_archive(AX, 3, ranks, state(5), elite)
     freq = np.bincount(elite[:, 0].astype(int), minlength=3)[:3] / len(elite)
     np.testing.assert_allclose(freq, [0.4, 0.4, 0.2], atol=0.01)
     assert set(np.unique(elite)) <= {0.0, 1.0, 2.0}
@@ -50,6 +35,6 @@ def test_mompa_elite_rows_by_inverse_congestion():
 
 def test_mompa_two_evaluations_per_iteration():
     """Faramarzi's loop evaluates the prey before and after the phase move: 2N per iteration."""
-    problem, seen = _recording(lambda X: np.column_stack([X[:, 0], 1 - X[:, 0] + X[:, 1]]), 3)
+    problem, seen = recording_mo(lambda X: np.column_stack([X[:, 0], 1 - X[:, 0] + X[:, 1]]), 3)
     res = minimize_multi(problem, "MOMPA", seed=0, pop_size=7, max_iter=3, archive_size=5)
     assert res.nfev == 42 and res.nit == 3 and len(seen) == 6

@@ -4,24 +4,10 @@ if one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines.momvo import sorted_rates, white_hole, white_hole_table
-from eosma.optim.rng import rand, stream_state
-
-
-def _state(seed=0):
-    return stream_state(np.random.default_rng(seed))
-
-
-def _recording(f, n, lb=0.0, ub=1.0):
-    seen = []
-
-    def g(X):
-        seen.append(X.copy())
-        return f(X)
-
-    return Problem.from_callable(g, np.full(n, lb), np.full(n, ub), n_obj=2), seen
+from eosma.optim.rng import rand
+from tests.optim.fidelity.common import recording_mo, state
 
 
 def test_momvo_sort_and_normr_by_hand():
@@ -45,13 +31,13 @@ def test_momvo_white_hole_roulette_semantics():
     pm = np.empty(3)
     S = np.array([[0.5, 0.1], [1.0, 0.2], [2.0, 3.0]])
     total = white_hole_table(S, pm)
-    st = _state(2)
+    st = state(2)
     assert all(white_hole(pm, total, st) == 0 for _ in range(200))
     S = np.array([[-1.0, -3.0], [-1.0, -1.0], [5.0, 0.0]])
     total = white_hole_table(S, pm)
     assert total == 4.0
     np.testing.assert_array_equal(pm, [1, 2, 2])
-    st = _state(3)
+    st = state(3)
     ref = st.copy()
     seen = set()
     for _ in range(300):
@@ -68,7 +54,7 @@ def test_momvo_wormholes_and_elitism():
     T = 2 the universes 2 … N of iteration 2 lie within TDR = 1 − (1/2)^(1/6) = 0.1091 of the
     archive's best universe (the only non-dominated point) in every coordinate, and universe 1
     is the f1-best of iteration 1 (the first, by the stable sort)."""
-    problem, seen = _recording(lambda X: np.column_stack([0 * X[:, 0], 1 + X.sum(1)]), 8)
+    problem, seen = recording_mo(lambda X: np.column_stack([0 * X[:, 0], 1 + X.sum(1)]), 8)
     minimize_multi(problem, "MOMVO", seed=4, pop_size=6, max_iter=2, archive_size=10,
                    WEP_min=1.0, WEP_max=1.0)
     first, second = seen[-2], seen[-1]

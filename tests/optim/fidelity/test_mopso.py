@@ -4,26 +4,9 @@ break if one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.indicators import igd
-
-
-def _zdt(kind, n=5):
-    seen = []
-
-    def f(X):
-        seen.append(X.copy())
-        g = 1 + 9 * X[:, 1:].mean(axis=1)
-        h = 1 - np.sqrt(X[:, 0] / g) if kind == 1 else 1 - (X[:, 0] / g) ** 2
-        return np.column_stack([X[:, 0], g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2), seen
-
-
-def _front(kind):
-    x = np.linspace(0, 1, 500)
-    return np.column_stack([x, 1 - np.sqrt(x) if kind == 1 else 1 - x**2])
+from tests.optim.fidelity.common import zdt, zdt_front
 
 
 def test_mopso_mutation_schedule():
@@ -31,7 +14,7 @@ def test_mopso_mutation_schedule():
     probability pm, the mutant differs in one coordinate, by at most pm·(ub − lb), and is
     evaluated as an extra point. μ = 0.5, T = 5: pm = 1, 0.5625, 0.25, 0.0625, 0."""
     N, T = 400, 5
-    problem, seen = _zdt(1)
+    problem, seen = zdt(1)
     minimize_multi(problem, "MOPSO", seed=3, pop_size=N, max_iter=T, mu=0.5)
     pm = (1 - np.arange(T) / (T - 1)) ** 2
     assert len(seen[0]) == N  # the initial swarm
@@ -56,8 +39,8 @@ def test_mopso_yarpiz_demo_zdt1():
     """Yarpiz mopso.m demo: ZDT1 with 5 variables, 200 particles, 200 iterations, repository
     100. The front must be reached and covered (IGD < 0.02 to 500 points of the true front;
     measured here 0.008-0.01)."""
-    problem, _ = _zdt(1)
+    problem, _ = zdt(1)
     res = minimize_multi(problem, "MOPSO", seed=0, pop_size=200, max_iter=200,
                          archive_size=100)
-    assert igd(res.F, _front(1)) < 0.02
+    assert igd(res.F, zdt_front(1)) < 0.02
     assert res.F[:, 0].max() > 0.9 and res.F[:, 0].min() < 0.05

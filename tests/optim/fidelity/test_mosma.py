@@ -5,11 +5,8 @@ if one of them were implemented otherwise."""
 import numpy as np
 
 from eosma.optim.baselines.mosma import archive_merge, food_index, nds_weights
-from eosma.optim.rng import rand, stream_state
-
-
-def _state(seed=0):
-    return stream_state(np.random.default_rng(seed))
+from eosma.optim.rng import rand
+from tests.optim.fidelity.common import state
 
 
 def test_premkumar_elite_selection_by_hand():
@@ -36,7 +33,7 @@ def test_mosma_weights_follow_fronts():
     log10(0/1 + 1) = 0, W = 1; the second gets 1 − r·log10(1/1 + 1), r per coordinate."""
     F = np.array([[1.0, 2.0], [0.0, 1.0], [2.0, 1.0], [1.0, 0.0]])
     W = np.empty((4, 3))
-    st = _state(6)
+    st = state(6)
     ref = st.copy()
     nds_weights(F, W, st)
     want = np.empty((4, 3))
@@ -66,6 +63,6 @@ def test_mosma_food_from_least_crowded_tenth():
     """With 20 members the least crowded 10 % are the two extremes (crowding ∞)."""
     x = np.sort(np.random.default_rng(0).random(20))
     AF = np.column_stack([x, 1 - x])
-    st = _state(7)
+    st = state(7)
     picks = {int(food_index(AF, 20, st)) for _ in range(200)}
     assert picks == {0, 19}

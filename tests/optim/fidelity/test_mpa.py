@@ -6,11 +6,8 @@ import numpy as np
 
 from eosma.objectives import Problem
 from eosma.optim import minimize
+from tests.optim.fidelity.common import runs
 from tests.support.helpers import recording
-
-
-def _runs(problem, method, seeds, **kw):
-    return np.array([minimize(problem, method, seed=s, **kw).fun for s in seeds])
 
 
 def test_mpa_sphere_f1_matches_the_paper():
@@ -18,7 +15,7 @@ def test_mpa_sphere_f1_matches_the_paper():
     25 prey, 500 iterations, P = 0.5, FADs = 0.2): mean 3.2715e-21. Our mean of three runs
     must be of that order (within a factor 100 either way)."""
     problem = Problem.test_function("sphere", 50)
-    vals = _runs(problem, "MPA", range(3), pop_size=25, max_iter=500)
+    vals = runs(problem, "MPA", range(3), pop_size=25, max_iter=500)
     assert 3.27e-23 < vals.mean() < 3.27e-19
 
 

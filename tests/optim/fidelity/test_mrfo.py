@@ -6,11 +6,8 @@ import numpy as np
 
 from eosma.objectives import Problem
 from eosma.optim import minimize
+from tests.optim.fidelity.common import runs
 from tests.support.helpers import recording
-
-
-def _runs(problem, method, seeds, **kw):
-    return np.array([minimize(problem, method, seed=s, **kw).fun for s in seeds])
 
 
 def test_mrfo_batches_and_somersault_contraction():
@@ -23,4 +20,4 @@ def test_mrfo_batches_and_somersault_contraction():
     assert [len(b) for b in seen] == [10] * 15
     assert res.nfev == 150 and res.nit == 7
     plain = Problem.test_function("sphere", 30)
-    assert np.all(_runs(plain, "MRFO", range(3), pop_size=30, max_iter=500) == 0.0)
+    assert np.all(runs(plain, "MRFO", range(3), pop_size=30, max_iter=500) == 0.0)

@@ -4,25 +4,11 @@ one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.baselines.mssa import salp_chain_move
 from eosma.optim.pareto import nondominated_mask
-from eosma.optim.rng import rand, stream_state
-
-
-def _state(seed=0):
-    return stream_state(np.random.default_rng(seed))
-
-
-def _recording(f, n, lb=0.0, ub=1.0):
-    seen = []
-
-    def g(X):
-        seen.append(X.copy())
-        return f(X)
-
-    return Problem.from_callable(g, np.full(n, lb), np.full(n, ub), n_obj=2), seen
+from eosma.optim.rng import rand
+from tests.optim.fidelity.common import recording_mo, state
 
 
 def test_mssa_chain_by_hand():
@@ -31,7 +17,7 @@ def test_mssa_chain_by_hand():
     X = np.array([[0.1, 0.9], [0.4, 0.2], [0.8, 0.7], [0.3, 0.3], [0.5, 0.5]])
     food = np.array([0.5, 0.95])
     lb, ub = np.array([-1.0, 0.0]), np.array([1.0, 1.0])
-    st = _state(1)
+    st = state(1)
     ref = st.copy()
     c1 = 0.7
     got = X.copy()
@@ -54,7 +40,7 @@ def test_mssa_iteration_two_follows_eq_3_1_to_3_4():
     iteration 2 are a leader within c1 = 2·exp(−(4·1/2)²) = 0.0366 of one non-dominated point of
     iteration 1 in every coordinate (and at least c1/2 away in some), and a follower at the
     midpoint of its old position and that leader."""
-    problem, seen = _recording(lambda X: np.column_stack([X[:, 0], 1 + X[:, 1:].sum(1)
+    problem, seen = recording_mo(lambda X: np.column_stack([X[:, 0], 1 + X[:, 1:].sum(1)
                                                           - np.sqrt(X[:, 0])]), 20)
     minimize_multi(problem, "MSSA", seed=5, pop_size=2, max_iter=2, archive_size=10)
     first, second = seen[-2], seen[-1]

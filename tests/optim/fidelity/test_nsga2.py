@@ -14,14 +14,11 @@ from eosma.optim.baselines._nds import (
 )
 from eosma.optim.baselines._sbx import polynomial_mutation, sbx
 from eosma.optim.baselines.nsga2 import _survive
+from tests.optim.fidelity.common import state
 
 ETA = 20.0
 
 
-def _state(seed):
-    from eosma.optim.rng import stream_state
-
-    return stream_state(np.random.default_rng(seed))
 
 
 def _ks(samples, cdf):
@@ -36,7 +33,7 @@ def _sbx_many(p1v, p2v, lo, hi, D=400_000, pc=1.0, seed=1):
     p1, p2 = np.full(D, p1v), np.full(D, p2v)
     lb, ub = np.full(D, lo), np.full(D, hi)
     c1, c2 = np.empty(D), np.empty(D)
-    sbx(p1, p2, lb, ub, ETA, pc, _state(seed), c1, c2)
+    sbx(p1, p2, lb, ub, ETA, pc, state(seed), c1, c2)
     crossed = (c1 != p1) | (c2 != p2)
     return c1, c2, crossed
 
@@ -145,7 +142,7 @@ def test_sbx_bounded_symmetric_parents():
 
 def test_sbx_crossover_probability():
     D, n = 4, 4000
-    st = _state(2)
+    st = state(2)
     c1, c2 = np.empty(D), np.empty(D)
     hits = 0
     for _ in range(n):
@@ -159,7 +156,7 @@ def test_sbx_crossover_probability():
 def test_polynomial_mutation_distribution(x0):
     D = 400_000
     x = np.full(D, x0)
-    polynomial_mutation(x, np.zeros(D), np.ones(D), ETA, 1.0, _state(3))
+    polynomial_mutation(x, np.zeros(D), np.ones(D), ETA, 1.0, state(3))
     assert np.all((x >= 0) & (x <= 1))
     d = x - x0  # δ_q·(ub − lb)
     d1, d2 = x0, 1 - x0
@@ -178,5 +175,5 @@ def test_polynomial_mutation_distribution(x0):
 def test_polynomial_mutation_rate():
     D = 20_000
     x = np.full(D, 0.5)
-    polynomial_mutation(x, np.zeros(D), np.ones(D), ETA, 0.1, _state(4))
+    polynomial_mutation(x, np.zeros(D), np.ones(D), ETA, 0.1, state(4))
     assert abs(np.mean(x != 0.5) - 0.1) < 0.01

@@ -5,11 +5,7 @@ if one of them were implemented otherwise."""
 import numpy as np
 
 from eosma.objectives import Problem
-from eosma.optim import minimize
-
-
-def _runs(problem, method, seeds, **kw):
-    return np.array([minimize(problem, method, seed=s, **kw).fun for s in seeds])
+from tests.optim.fidelity.common import runs
 
 
 def test_pfa_is_translation_invariant():
@@ -21,7 +17,7 @@ def test_pfa_is_translation_invariant():
     above 1."""
     plain = Problem.test_function("sphere", 30)
     shifted = Problem.test_function("sphere", 30, shift=np.full(30, 20.0))
-    a = np.log10(_runs(plain, "PFA", range(4), pop_size=30, max_iter=500)).mean()
-    b = np.log10(_runs(shifted, "PFA", range(4), pop_size=30, max_iter=500)).mean()
+    a = np.log10(runs(plain, "PFA", range(4), pop_size=30, max_iter=500)).mean()
+    b = np.log10(runs(shifted, "PFA", range(4), pop_size=30, max_iter=500)).mean()
     assert abs(a - b) < np.log10(30.0)
     assert max(a, b) < 0.0

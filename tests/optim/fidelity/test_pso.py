@@ -2,16 +2,8 @@
 an equation by hand, or a behaviour that follows from the source's equations (and its authors'
 code) and would break if one of them were implemented otherwise."""
 
-import numpy as np
 
-from eosma.objectives import Problem
-from eosma.optim import minimize
-
-F1 = Problem.test_function("sphere", 30)
-
-
-def mean_best(problem, method, seeds=5, **kw):
-    return float(np.mean([minimize(problem, method, seed=s, **kw).fun for s in range(seeds)]))
+from tests.optim.fidelity.common import F1, mean_best
 
 
 def test_pso_matches_gwo_paper_pso():

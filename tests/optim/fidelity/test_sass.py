@@ -4,22 +4,9 @@ one of them were implemented otherwise."""
 
 import math
 
-import numpy as np
-
 import eosma
-from eosma.objectives import Problem
 from eosma.optim import minimize
-
-
-def recorder(dim, bound):
-    """A sphere on [−bound, bound]^dim that keeps every batch it is asked to evaluate."""
-    batches = []
-
-    def sphere(X):
-        batches.append(X.copy())
-        return np.sum(X * X, axis=1)
-
-    return Problem.from_callable(sphere, np.full(dim, -bound), np.full(dim, bound)), batches
+from tests.optim.fidelity.common import pose_targets, recorder
 
 
 # ---------------------------------------------------------------- SASS
@@ -27,10 +14,6 @@ def _lpsr(n_init, ratio, n_min=4):
     return max(math.floor(n_min * ratio + n_init * (1 - ratio) + 0.5), n_min)
 
 
-def pose_targets(n, seed):
-    arm = eosma.get_robot("paper7dof")
-    rng = np.random.default_rng(seed)
-    return [arm.fk(arm.random_q(rng)) for _ in range(n)]
 
 
 def test_sass_population_shrinks_with_iterations():

@@ -6,11 +6,8 @@ import numpy as np
 
 from eosma.objectives import Problem
 from eosma.optim import minimize
+from tests.optim.fidelity.common import runs
 from tests.support.helpers import recording
-
-
-def _runs(problem, method, seeds, **kw):
-    return np.array([minimize(problem, method, seed=s, **kw).fun for s in seeds])
 
 
 def test_sma_relocates_on_the_box_diagonal():
@@ -34,5 +31,5 @@ def test_sma_contracts_towards_the_origin():
     iterations) SMA ends at the exact optimum, on the same sphere shifted by 20 it does not."""
     plain = Problem.test_function("sphere", 30)
     shifted = Problem.test_function("sphere", 30, shift=np.full(30, 20.0))
-    assert np.all(_runs(plain, "SMA", range(3), pop_size=30, max_iter=500) < 1e-250)
-    assert np.all(_runs(shifted, "SMA", range(3), pop_size=30, max_iter=500) > 1e-6)
+    assert np.all(runs(plain, "SMA", range(3), pop_size=30, max_iter=500) < 1e-250)
+    assert np.all(runs(shifted, "SMA", range(3), pop_size=30, max_iter=500) > 1e-6)

@@ -4,23 +4,8 @@ one of them were implemented otherwise."""
 
 import numpy as np
 
-from eosma.objectives import Problem
 from eosma.optim import minimize
-
-
-def recorder(dim, bound):
-    """A sphere on [−bound, bound]^dim that keeps every batch it is asked to evaluate."""
-    batches = []
-
-    def sphere(X):
-        batches.append(X.copy())
-        return np.sum(X * X, axis=1)
-
-    return Problem.from_callable(sphere, np.full(dim, -bound), np.full(dim, bound)), batches
-
-
-def central(n, dim, seed, scale=1.0):
-    return np.random.default_rng(seed).uniform(-scale, scale, (n, dim))
+from tests.optim.fidelity.common import central, recorder
 
 
 # ---------------------------------------------------------------- TLBO

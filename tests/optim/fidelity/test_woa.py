@@ -2,16 +2,9 @@
 a behaviour that follows from the source's equations (and its authors' code) and would break if
 one of them were implemented otherwise."""
 
-import numpy as np
 
 from eosma.objectives import Problem
-from eosma.optim import minimize
-
-F5 = Problem.test_function("rosenbrock", 30, shift=np.ones(30))
-
-
-def mean_best(problem, method, seeds=5, **kw):
-    return float(np.mean([minimize(problem, method, seed=s, **kw).fun for s in range(seeds)]))
+from tests.optim.fidelity.common import F5, mean_best
 
 
 def test_woa_rosenbrock_matches_published_mean():

@@ -5,18 +5,9 @@ would break if one of them were implemented otherwise."""
 import numpy as np
 import pytest
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.indicators import hypervolume
-
-
-def _zdt(k, n=30):
-    def f(X):
-        g = 1 + 9 * X[:, 1:].sum(axis=1) / (n - 1)
-        h = 1 - np.sqrt(X[:, 0] / g) if k == 1 else 1 - (X[:, 0] / g) ** 2
-        return np.column_stack([X[:, 0], g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2)
+from tests.optim.fidelity.common import zdt
 
 
 def _upsilon(F, k):
@@ -33,7 +24,7 @@ def _upsilon(F, k):
 @pytest.mark.parametrize("method", ["NSGA-II", "MOEA/D"])
 @pytest.mark.parametrize(("k", "published", "hv_min"), [(1, 0.033482, 0.86), (2, 0.072391, 0.52)])
 def test_zdt_convergence(method, k, published, hv_min):
-    res = minimize_multi(_zdt(k), method, seed=7, pop_size=100, max_iter=250)
+    res = minimize_multi(zdt(k, n=30)[0], method, seed=7, pop_size=100, max_iter=250)
     assert res.nfev == 100 * 251
     assert _upsilon(res.F, k) < published
     assert hypervolume(res.F, [1.1, 1.1]) > hv_min

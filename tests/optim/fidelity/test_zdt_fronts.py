@@ -5,19 +5,9 @@ authors' code) and would break if one of them were implemented otherwise."""
 import numpy as np
 import pytest
 
-from eosma.objectives import Problem
 from eosma.optim import minimize_multi
 from eosma.optim.indicators import igd
-
-
-def _zdt(kind, n=5):
-    def f(X):
-        g = 1 + 9 * X[:, 1:].sum(axis=1) / (n - 1)
-        f1 = X[:, 0]
-        h = 1 - np.sqrt(f1 / g) if kind == 1 else 1 - (f1 / g) ** 2
-        return np.column_stack([f1, g * h])
-
-    return Problem.from_callable(f, np.zeros(n), np.ones(n), n_obj=2)
+from tests.optim.fidelity.common import zdt
 
 
 @pytest.mark.parametrize("name", ["MOSMA", "MOMPA", "MOMVO", "MSSA"])
@@ -29,7 +19,7 @@ def test_zdt_front_quality(name, kind):
     rule (no convergence, or a collapsed front) lands at 0.1 and above."""
     x = np.linspace(0, 1, 1000)
     front = np.column_stack([x, 1 - np.sqrt(x) if kind == 1 else 1 - x ** 2])
-    res = minimize_multi(_zdt(kind), name, seed=0, pop_size=100, max_iter=200,
+    res = minimize_multi(zdt(kind)[0], name, seed=0, pop_size=100, max_iter=200,
                          archive_size=100)
     assert igd(res.F, front) < 0.05
     assert res.F[:, 0].max() - res.F[:, 0].min() > 0.8  # spread over most of the front
