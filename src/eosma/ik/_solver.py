@@ -28,7 +28,7 @@ from numba import njit, prange, uint64
 
 from eosma._loops import copy_vec, fill_vec
 from eosma.ik.lm_kernels import closest, converge, nearest, residual
-from eosma.kinematics._kernels import euler_eq26, fk_jacobian
+from eosma.kinematics._kernels import ChainArrays, euler_eq26, fk_jacobian
 from eosma.objectives.ik_kernel import IK_POSE_GEODESIC, IK_POSITION
 from eosma.optim.eosma import eosma_kernel
 from eosma.optim.rng import rand
@@ -107,8 +107,9 @@ def _start(a, x0, q_ref, named, lb, ub, root, index, budget, frames, jtypes, tar
             q[j] = lb[j] + (ub[j] - lb[j]) * rand(st)
         return FROM_RANDOM, 0
     a -= budget[B_RANDOM]
-    problem = (np.int64(IK_POSE_GEODESIC if use_rot else IK_POSITION), np.int64(1), frames,
-               jtypes, targets[a % targets.shape[0]], weights, weights[:0], np.int64(0))
+    problem = (np.int64(IK_POSE_GEODESIC if use_rot else IK_POSITION), np.int64(1),
+               ChainArrays(frames, jtypes), targets[a % targets.shape[0]], weights, weights[:0],
+               np.int64(0))
     for i in range(X0.shape[0]):
         for j in range(n):
             X0[i, j] = lb[j] + (ub[j] - lb[j]) * rand(st)

@@ -12,9 +12,18 @@ local z axis. Standard DH, modified DH and URDF chains all fold into this one fo
 from __future__ import annotations
 
 import os
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+
+
+class ChainArrays(NamedTuple):
+    """A chain as compiled code takes it, one record (a numba named tuple): the fixed frames
+    (n + 1, 3, 4) and the joint types (n,) of the form above."""
+
+    frames: np.ndarray
+    joint_types: np.ndarray
 
 REVOLUTE = 0
 PRISMATIC = 1

@@ -2,7 +2,10 @@
 
 A problem is a plain tuple that numba can type and cache (see :class:`~eosma.objectives.Problem`)::
 
-    (kind, n_obj, frames, joint_types, target, params, vec, key)
+    (kind, n_obj, chain, target, params, vec, key)
+
+with ``chain`` one :class:`~eosma.kinematics._kernels.ChainArrays` record (frames, joint
+types).
 
 Algorithms call :func:`evaluate` (single objective) or :func:`evaluate_multi` on a whole
 population at once. Numba cannot cache a kernel that receives a function as an argument, so
@@ -46,17 +49,16 @@ def evaluate(problem, X, f):
     kind = problem[0]
     P = X.shape[0]
     if kind == PYTHON:
-        key = problem[7]
+        key = problem[6]
         F = f.reshape((P, 1))
         with objmode():
             _python_objective(key, X, F)
         return
     if kind == IK_POSITION or kind == IK_POSE_EULER or kind == IK_POSE_GEODESIC:
-        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], problem[6], X,
-                 f.reshape((P, 1)))
+        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], X, f.reshape((P, 1)))
         return
     for i in range(P):
-        f[i] = test_function_value(kind, X[i], problem[6])
+        f[i] = test_function_value(kind, X[i], problem[5])
 
 
 @njit(cache=True, error_model="numpy")
@@ -65,12 +67,12 @@ def evaluate_multi(problem, X, F):
     kind = problem[0]
     P = X.shape[0]
     if kind == PYTHON:
-        key = problem[7]
+        key = problem[6]
         with objmode():
             _python_objective(key, X, F)
         return
     if kind == IK_BI_EULER or kind == IK_BI_GEODESIC:
-        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], problem[6], X, F)
+        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], X, F)
         return
     f = np.empty(P)
     evaluate(problem, X, f)

@@ -21,7 +21,7 @@ P_W1, P_W2, P_PENALTY, P_EULER = 0, 1, 2, 3
 
 
 @njit(cache=True, error_model="numpy")
-def ik_batch(kind, frames, jtypes, target, params, ref, X, F):
+def ik_batch(kind, chain, target, params, ref, X, F):
     """IK errors of every row of X: F[:, 0] = Eq. 29 position error, and F[:, 1] the Eq. 30
     Euler error or the geodesic angle (kinds ``*_EULER`` / ``*_GEODESIC``). With ``F`` of one
     column, the single-objective value w1·f1 + w2·f2 (Eq. 28) or f1 alone, plus Eq. 31's
@@ -29,7 +29,7 @@ def ik_batch(kind, frames, jtypes, target, params, ref, X, F):
     P = X.shape[0]
     D = X.shape[1]
     A = np.empty((12, P))
-    fk_population(frames, jtypes, X, A)
+    fk_population(chain.frames, chain.joint_types, X, A)
     T = np.empty((3, 4))
     e = np.empty(3)
     w1 = params[P_W1]

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eosma.checks import real_array
+from eosma.kinematics._kernels import ChainArrays
 from eosma.objectives import dispatch
 from eosma.objectives.test_functions import DEFAULT_BOUNDS, TEST_FUNCTIONS
 
@@ -92,8 +93,9 @@ class Problem:
 
     def as_tuple(self, key: int = 0) -> tuple:
         """The numba-typed record that compiled algorithms receive."""
-        return (np.int64(self.kind), np.int64(self.n_obj), self.frames, self.joint_types,
-                self.target, self.params, self.vec, np.int64(key))
+        return (np.int64(self.kind), np.int64(self.n_obj),
+                ChainArrays(self.frames, self.joint_types), self.target, self.params, self.vec,
+                np.int64(key))
 
     def bind(self) -> _Bound:
         """Context manager yielding the compiled record; registers a Python callback if any."""
