@@ -46,7 +46,13 @@ from eosma._loops import copy_mat, copy_vec
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale
-from eosma.optim.ops import evaluate_budget, greedy_select, repair_midpoint, update_best
+from eosma.optim.ops import (
+    evaluate_budget,
+    greedy_select,
+    repair_midpoint,
+    should_stop,
+    update_best,
+)
 from eosma.optim.rng import rand, randint
 from eosma.paper import PRESETS, TABLE3
 
@@ -117,7 +123,7 @@ def difference_mutation(X, pbest, sf_lo, sf_hi, rng):
 
 @njit(cache=True)
 def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    z, q, a1, a2, V, GP, sf_lo, sf_hi = params[0], params[1], params[2], params[3], params[4], \
+    z, q, a1, a2, V, GP, sf_min, sf_max = params[0], params[1], params[2], params[3], params[4], \
         params[5], params[6], params[7]
     N, D = X.shape
     X = X.copy()
@@ -145,7 +151,7 @@ def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         greedy_select(pbest, pfit, X, f)
         gfit = update_best(gbest, gfit, X, f)
         nit = t
-        if nfev >= max_nfev or gfit <= target:
+        if should_stop(nfev, max_nfev, gfit, target):
             history[t - 1] = gfit
             break
         # lines 10–14: weights (Eq. 4) and adaptive variables t1 (Eq. 8), a (Eq. 3)
@@ -164,11 +170,11 @@ def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
             greedy_select(pbest, pfit, X, f)
             gfit = update_best(gbest, gfit, X, f)
-            if nfev >= max_nfev or gfit <= target:
+            if should_stop(nfev, max_nfev, gfit, target):
                 history[t - 1] = gfit
                 break
             copy_mat(X_old, X)
-            difference_mutation(X, pbest, sf_lo, sf_hi, rng)
+            difference_mutation(X, pbest, sf_min, sf_max, rng)
         history[t - 1] = gfit
     return gbest, gfit, nfev, nit, history[:nit]
 

@@ -31,6 +31,7 @@ from eosma.optim.ops import (
     evaluate_budget,
     greedy_select,
     initial_evaluation,
+    record_and_stop,
     reinit_out_of_bounds,
     update_best,
 )
@@ -56,9 +57,8 @@ def de_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, U, fu, nfev, max_nfev)
         greedy_select(X, f, U, fu)
         gfit = update_best(gbest, gfit, U, fu)
-        history[t - 1] = gfit
         nit = t
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
     return gbest, gfit, nfev, nit, history[:nit]
 

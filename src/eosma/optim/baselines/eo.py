@@ -33,7 +33,7 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop
 from eosma.optim.rng import rand, randint
 
 
@@ -77,8 +77,7 @@ def eo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += n
         _pool_scan(pool, pool_f, C, f, n)
         nit = it + 1
-        history[it] = pool_f[0]
-        if nfev >= max_nfev or pool_f[0] <= target:
+        if record_and_stop(history, it, pool_f[0], nfev, max_nfev, target):
             break
         # memory saving
         if it == 0:

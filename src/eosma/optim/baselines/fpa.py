@@ -42,7 +42,7 @@ from numba import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import first_min, levy_scalar, mantegna_sigma
-from eosma.optim.ops import clip_bounds, evaluate_budget
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, should_stop
 from eosma.optim.rng import rand, randint
 
 
@@ -60,7 +60,7 @@ def fpa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     b = first_min(f, nfev)
     best = sol[max(b, 0)].copy()
     fmin = f[b] if b >= 0 else np.inf
-    if nfev >= max_nfev or fmin <= target:
+    if should_stop(nfev, max_nfev, fmin, target):
         history[0] = fmin
         return best, fmin, nfev, 0, history[:1]
     nit = 0
@@ -89,8 +89,7 @@ def fpa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                 fmin = ft[i]
                 best[:] = trial[i]
         nit = t
-        history[t - 1] = fmin
-        if nfev >= max_nfev or fmin <= target:
+        if record_and_stop(history, t - 1, fmin, nfev, max_nfev, target):
             break
     return best, fmin, nfev, nit, history[:nit]
 

@@ -37,7 +37,13 @@ from numba import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import levy_scalar, mantegna_sigma, permute_into
-from eosma.optim.ops import clip_bounds, evaluate_budget, update_best
+from eosma.optim.ops import (
+    clip_bounds,
+    evaluate_budget,
+    record_and_stop,
+    should_stop,
+    update_best,
+)
 from eosma.optim.rng import rand, randn
 
 
@@ -118,7 +124,7 @@ def fads_effect(prey, lb, ub, CF, fads, step, perm1, perm2, rng):
 
 @njit(cache=True)
 def mpa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    P, fads = params[0], params[1]
+    P, FADs = params[0], params[1]
     N, D = X.shape
     prey = X.copy()
     f = np.empty(N)
@@ -139,7 +145,7 @@ def mpa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, prey, f, nfev, max_nfev)
         top_f = update_best(top, top_f, prey, f)
         nit = it + 1
-        if nfev >= max_nfev or top_f <= target:
+        if should_stop(nfev, max_nfev, top_f, target):
             history[it] = top_f
             break
         if it == 0:
@@ -152,14 +158,13 @@ def mpa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         clip_bounds(prey, lb, ub)
         nfev += evaluate_budget(problem, prey, f, nfev, max_nfev)
         top_f = update_best(top, top_f, prey, f)
-        history[it] = top_f
-        if nfev >= max_nfev or top_f <= target:
+        if record_and_stop(history, it, top_f, nfev, max_nfev, target):
             break
         if it == 0:
             prey_old[:, :] = prey
             f_old[:] = f
         _memory(prey, f, prey_old, f_old)
-        fads_effect(prey, lb, ub, CF, fads, step, perm1, perm2, rng)  # eddies and FADs, Eq. 16
+        fads_effect(prey, lb, ub, CF, FADs, step, perm1, perm2, rng)  # eddies and FADs, Eq. 16
     return top, top_f, nfev, nit, history[:nit]
 
 

@@ -37,7 +37,14 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import evaluate_budget, greedy_select, reinit_out_of_bounds, update_best
+from eosma.optim.ops import (
+    evaluate_budget,
+    greedy_select,
+    record_and_stop,
+    reinit_out_of_bounds,
+    should_stop,
+    update_best,
+)
 from eosma.optim.rng import rand
 
 
@@ -57,7 +64,7 @@ def mrfo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         if f[i] <= bestF:
             bestF = f[i]
             best[:] = P[i]
-    if nfev >= max_nfev or bestF <= target:
+    if should_stop(nfev, max_nfev, bestF, target):
         history[0] = bestF
         return best, bestF, nfev, 0, history[:1]
     nit = 0
@@ -88,7 +95,7 @@ def mrfo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, newP, fnew, nfev, max_nfev)
         greedy_select(P, f, newP, fnew)
         nit = it
-        if nfev >= max_nfev or fnew.min() <= target:
+        if should_stop(nfev, max_nfev, fnew.min(), target):
             bestF = update_best(best, bestF, P, f)
             history[it - 1] = bestF
             break
@@ -102,8 +109,7 @@ def mrfo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, newP, fnew, nfev, max_nfev)
         greedy_select(P, f, newP, fnew)
         bestF = update_best(best, bestF, P, f)
-        history[it - 1] = bestF
-        if nfev >= max_nfev or bestF <= target:
+        if record_and_stop(history, it - 1, bestF, nfev, max_nfev, target):
             break
     return best, bestF, nfev, nit, history[:nit]
 

@@ -44,7 +44,7 @@ from numba import njit
 
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import first_min
-from eosma.optim.ops import clip_bounds, evaluate_budget
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, should_stop
 from eosma.optim.rng import rand
 
 
@@ -65,7 +65,7 @@ def pfa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     xp = X[max(b, 0)].copy()
     fp = f[b] if b >= 0 else np.inf
     xp_old = xp.copy()
-    if nfev >= max_nfev or fp <= target:
+    if should_stop(nfev, max_nfev, fp, target):
         history[0] = fp
         return xp, fp, nfev, 0, history[:1]
     nit = 0
@@ -84,7 +84,7 @@ def pfa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             fp = f_new[0]
             xp[:] = pf_new[0]
         nit = K
-        if nfev >= max_nfev or fp <= target:
+        if should_stop(nfev, max_nfev, fp, target):
             history[K - 1] = fp
             break
         # members sorted by fitness; a better pathfinder point takes the first row
@@ -117,8 +117,7 @@ def pfa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             if f[i] < fp:
                 fp = f[i]
                 xp[:] = X[i]
-        history[K - 1] = fp
-        if nfev >= max_nfev or fp <= target:
+        if record_and_stop(history, K - 1, fp, nfev, max_nfev, target):
             break
     return xp, fp, nfev, nit, history[:nit]
 

@@ -41,7 +41,7 @@ from numba import njit
 from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, update_best
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, update_best
 from eosma.optim.rng import rand, randint
 
 _EPS = np.finfo(np.float64).eps
@@ -140,8 +140,7 @@ def sma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
         gfit = update_best(gbest, gfit, X, f)
         nit = t
-        history[t - 1] = gfit
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
         draw_weights(W, slime_weight_scale(f, w_scale), w_scale, rng)  # Eq. 2.5-2.6
         a, b = sma_coefficients(t, max_iter)
