@@ -65,7 +65,13 @@ from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._cma_ops import decompose, from_box, should_restart, strategy, to_box
-from eosma.optim.ops import clip_row, evaluate_budget, initial_evaluation, update_best
+from eosma.optim.ops import (
+    clip_row,
+    evaluate_budget,
+    initial_evaluation,
+    record_and_stop,
+    update_best,
+)
 from eosma.optim.rng import rand, randn
 
 _END, _RESTART = 1, 0
@@ -113,10 +119,10 @@ def _run(problem, lb, ub, m, lam, sigma0, rng, gbest, gfit, nfev, cap, nit, max_
             clip_row(X, k, lb, ub)
         nfev += evaluate_budget(problem, X, f, nfev, cap)
         gfit = update_best(gbest, gfit, X, f)
-        history[nit] = gfit
+        done = record_and_stop(history, nit, gfit, nfev, cap, target)
         nit += 1
         g += 1
-        if nfev >= cap or gfit <= target or nit >= max_iter:
+        if done or nit >= max_iter:
             return _END, gfit, nfev, nit
         order = stable_argsort(f)
         for a in range(n):  # ⟨y⟩_w and C^{-1/2}⟨y⟩_w = B Σ w_i z_i
@@ -205,12 +211,14 @@ def _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, sigma0, inc):
 
 @njit(cache=True)
 def cmaes_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    return _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, params[0], 0.0)
+    sigma0 = params[0]
+    return _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, sigma0, 0.0)
 
 
 @njit(cache=True)
 def ipop_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    return _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, params[0], params[1])
+    sigma0, inc_popsize = params[0], params[1]
+    return _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, sigma0, inc_popsize)
 
 
 _SIGMA0 = Param(0.3, 0, 1, low_open=True, note="initial step size, fraction of each range")

@@ -40,7 +40,9 @@ from eosma.optim.ops import (
     evaluate_budget,
     greedy_select,
     initial_evaluation,
+    record_and_stop,
     reinit_out_of_bounds,
+    should_stop,
     update_best,
 )
 from eosma.optim.rng import rand
@@ -105,7 +107,7 @@ def code_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, OP, fo, nfev, max_nfev)
         gfit = update_best(gbest, gfit, OP, fo)
         _fittest_of_union(X, f, PU, fpu)
-    if nfev >= max_nfev or gfit <= target:
+    if should_stop(nfev, max_nfev, gfit, target):
         history[0] = gfit
         return gbest, gfit, nfev, 0, history[:1]
     nit = 0
@@ -116,7 +118,7 @@ def code_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, U, fu, nfev, max_nfev)
         greedy_select(X, f, U, fu)
         gfit = update_best(gbest, gfit, U, fu)
-        if nfev >= max_nfev or gfit <= target:
+        if should_stop(nfev, max_nfev, gfit, target):
             history[t - 1] = gfit
             break
         if rand(rng) < Jr:  # generation jumping
@@ -124,10 +126,9 @@ def code_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             nfev += evaluate_budget(problem, OP, fo, nfev, max_nfev)
             gfit = update_best(gbest, gfit, OP, fo)
             _fittest_of_union(X, f, PU, fpu)
-            if nfev >= max_nfev or gfit <= target:
-                history[t - 1] = gfit
-                break
-        history[t - 1] = gfit
+        # without the jump nfev and gfit are those of the test above: no stop here then
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
+            break
     return gbest, gfit, nfev, nit, history[:nit]
 
 

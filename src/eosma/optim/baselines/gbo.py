@@ -37,7 +37,7 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, should_stop, update_best
 from eosma.optim.rng import rand, randint, randn
 
 
@@ -162,8 +162,7 @@ def gbo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             if should_stop(nfev, max_nfev, best_f, target):
                 break
         nit = it
-        history[it - 1] = best_f
-        if should_stop(nfev, max_nfev, best_f, target):
+        if record_and_stop(history, it - 1, best_f, nfev, max_nfev, target):
             break
     return best, best_f, nfev, nit, history[:nit]
 

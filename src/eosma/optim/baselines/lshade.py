@@ -66,7 +66,13 @@ from eosma.optim.baselines._shade_ops import (
     shrink_population,
     update_memories,
 )
-from eosma.optim.ops import evaluate_budget, initial_evaluation, repair_midpoint, update_best
+from eosma.optim.ops import (
+    evaluate_budget,
+    initial_evaluation,
+    record_and_stop,
+    repair_midpoint,
+    update_best,
+)
 from eosma.optim.rng import rand, randint
 
 
@@ -98,10 +104,10 @@ def current_to_pbest_bin(rng, X, n, arch, n_arch, order, p_num, Fi, CRi, U):
 
 @njit(cache=True)
 def lshade_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    r_arc, p_best = params[0], params[1]
+    r_arc, p = params[0], params[1]
     H = max(1, int(params[2]))
     N0, D = X.shape
-    n_min = min(max(4, int(params[3])), N0)
+    N_min = min(max(4, int(params[3])), N0)
     X = X.copy()
     f = np.empty(N0)
     history = np.empty(max(max_iter, 1))
@@ -109,7 +115,7 @@ def lshade_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     if done:
         return gbest, gfit, nfev, 0, history[:1]
 
-    horizon = lpsr_horizon(N0, n_min, max_iter, max_nfev)
+    horizon = lpsr_horizon(N0, N_min, max_iter, max_nfev)
     cap = round_half_up(r_arc * N0)
     arch = np.empty((max(cap, 1), D))
     n_arch = 0
@@ -131,7 +137,7 @@ def lshade_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nit = t
         sample_memory(rng, mem_f, mem_cr, Fi, CRi, n)
         order = stable_argsort(f[:n])
-        current_to_pbest_bin(rng, X, n, arch, n_arch, order, pbest_count(p_best, n), Fi, CRi,
+        current_to_pbest_bin(rng, X, n, arch, n_arch, order, pbest_count(p, n), Fi, CRi,
                              U)
         repair_midpoint(U[:n], X[:n], lb, ub)
         nfev += evaluate_budget(problem, U[:n], fu[:n], nfev, max_nfev)
@@ -146,11 +152,10 @@ def lshade_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                     X[i, j] = U[i, j]
         mem_pos = update_memories(mem_f, mem_cr, mem_pos, good_f, good_cr, good_w, n_good)
 
-        history[t - 1] = gfit
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
 
-        plan = lpsr_size(N0, n_min, min(nfev / horizon, 1.0))
+        plan = lpsr_size(N0, N_min, min(nfev / horizon, 1.0))
         if n > plan:
             shrink_population(f, X, keep, n, plan)
             n = plan

@@ -67,7 +67,7 @@ from eosma.optim.baselines._de_ops import (
     shuffle,
     weighted_lehmer_mean,
 )
-from eosma.optim.ops import evaluate_budget, initial_evaluation, update_best
+from eosma.optim.ops import evaluate_budget, initial_evaluation, record_and_stop, update_best
 from eosma.optim.rng import permutation, randint
 
 _R, _L, _G = 0, 1, 2
@@ -251,7 +251,7 @@ def _select(X, f, U, fu, group, n_imp, Fv, good_F, good_w, improved, arch, n_arc
 
 @njit(cache=True)
 def mtde_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    win_iter = max(1, int(params[0]))
+    WinIter = max(1, int(params[0]))
     H = max(1, int(params[1]))
     initial, final, mu_f, sigma, pr = params[2], params[3], params[4], params[5], params[6]
     N, D = X.shape
@@ -299,7 +299,7 @@ def mtde_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         for i in range(N):
             Fv[i] = cauchy_positive(rng, mem[randint(rng, D)], sigma)
         row_perm = permutation(rng, N)  # row order of the transformation matrix M
-        if t % win_iter == 0:
+        if t % WinIter == 0:
             win = _winner(n_imp, n_fes, win)
         _distribute(rng, N, win, portion, group, members, n_members, n_fes)
         n_all = N + n_arch
@@ -315,8 +315,7 @@ def mtde_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                                         improved, arch, n_arch, head, mem, mem_pos)
         gfit = update_best(gbest, gfit, U, fu)
         count = _gbest_history(X, f, gh_X, gh_f, count, H)
-        history[t - 1] = gfit
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
     return gbest, gfit, nfev, nit, history[:nit]
 

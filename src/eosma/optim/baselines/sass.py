@@ -82,6 +82,7 @@ from eosma.optim.baselines._shade_ops import (
 from eosma.optim.ops import (
     evaluate_budget,
     initial_evaluation,
+    record_and_stop,
     repair_midpoint,
     uniform_population,
     update_best,
@@ -114,10 +115,11 @@ def _rotation(rng, A, perm):
 
 @njit(cache=True)
 def sass_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    rd0, c0, Ar, p_best = params[0], params[1], params[2], params[4]
+    rd, c, Ar = params[0], params[1], params[2]
     Ms = max(1, int(params[3]))
+    p_best = params[4]
     N0, D = X.shape
-    n_min = min(max(4, int(params[5])), N0)
+    N_min = min(max(4, int(params[5])), N0)
     X = X.copy()
     f = np.empty(N0)
     history = np.empty(max(max_iter, 1))
@@ -129,8 +131,8 @@ def sass_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     cap = round_half_up(Ar * N0)
     arch = np.empty((cap + N0, D))
     n_arch = 0
-    mem_c = np.full(Ms, c0)
-    mem_rd = np.full(Ms, rd0)
+    mem_c = np.full(Ms, c)
+    mem_rd = np.full(Ms, rd)
     mem_pos = 0
     U = np.empty((N0, D))
     fu = np.empty(N0)
@@ -203,13 +205,12 @@ def sass_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                     X[i, j] = U[i, j]
         mem_pos = update_memories(mem_c, mem_rd, mem_pos, good_c, good_rd, good_w, n_good)
 
-        history[t - 1] = gfit
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
 
         # linear population size reduction
         ratio = max(nfev / max_nfev, t / max_iter)
-        plan = lpsr_size(N0, n_min, ratio)
+        plan = lpsr_size(N0, N_min, ratio)
         if n > plan:
             shrink_population(f, X, keep, n, plan)
             compact_rows(shadow, keep, n)

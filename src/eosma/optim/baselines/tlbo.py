@@ -35,6 +35,8 @@ from eosma.optim.ops import (
     evaluate_budget,
     greedy_select,
     initial_evaluation,
+    record_and_stop,
+    should_stop,
     update_best,
 )
 from eosma.optim.rng import rand, randint
@@ -75,7 +77,7 @@ def tlbo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, Xn, fn, nfev, max_nfev)
         greedy_select(X, f, Xn, fn)
         gfit = update_best(gbest, gfit, Xn, fn)
-        if nfev >= max_nfev or gfit <= target:
+        if should_stop(nfev, max_nfev, gfit, target):
             history[t - 1] = gfit
             break
         # learner phase (Eqs. 4-5)
@@ -93,8 +95,7 @@ def tlbo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, Xn, fn, nfev, max_nfev)
         greedy_select(X, f, Xn, fn)
         gfit = update_best(gbest, gfit, Xn, fn)
-        history[t - 1] = gfit
-        if nfev >= max_nfev or gfit <= target:
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
     return gbest, gfit, nfev, nit, history[:nit]
 
