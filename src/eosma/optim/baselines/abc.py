@@ -51,7 +51,7 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import evaluate_budget, should_stop, update_best
+from eosma.optim.ops import evaluate_budget, record_and_stop, should_stop, update_best
 from eosma.optim.rng import rand, randint
 
 
@@ -155,9 +155,8 @@ def abc_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                 f[m] = fv[0]
                 trial[m] = 0
                 gfit = update_best(gbest, gfit, v, fv)
-        history[t - 1] = gfit
-        if stop or should_stop(nfev, max_nfev, gfit, target):
-            break
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
+            break  # a mid-iteration stop (nfev, gfit unchanged since) holds here too
     return gbest, gfit, nfev, nit, history[:nit]
 
 

@@ -54,13 +54,13 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, update_best
 from eosma.optim.rng import rand
 
 
 @njit(cache=True)
 def fa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
-    alpha0, beta0, gamma, theta, beta_min = params[0], params[1], params[2], params[3], params[4]
+    alpha, beta0, gamma, theta, beta_min = params[0], params[1], params[2], params[3], params[4]
     N, D = X.shape
     X = X.copy()
     f = np.empty(N)
@@ -74,15 +74,14 @@ def fa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     history = np.empty(max_iter)
     nfev = 0
     nit = 0
-    alpha = alpha0
+    alpha_t = alpha  # the step scale, α_t = α·θ^t
     for t in range(1, max_iter + 1):
         nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
         gfit = update_best(gbest, gfit, X, f)
         nit = t
-        history[t - 1] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
-        alpha *= theta
+        alpha_t *= theta
         order = np.argsort(f, kind="mergesort")
         for k in range(N):
             fo[k] = f[order[k]]
@@ -99,7 +98,7 @@ def fa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                     beta = (beta0 - beta_min) * np.exp(-gamma * r2) + beta_min
                     for d in range(D):
                         X[i, d] = (X[i, d] * (1.0 - beta) + Xo[j, d] * beta
-                                   + alpha * (rand(rng) - 0.5) * scale[d])
+                                   + alpha_t * (rand(rng) - 0.5) * scale[d])
         clip_bounds(X, lb, ub)
     return gbest, gfit, nfev, nit, history[:nit]
 

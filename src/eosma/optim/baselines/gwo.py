@@ -24,7 +24,7 @@ from numba import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop
 
 
 @njit(cache=True)
@@ -43,8 +43,7 @@ def gwo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
         update_leaders(X, f, leaders, leader_f)
         nit = t + 1
-        history[t] = leader_f[0]
-        if should_stop(nfev, max_nfev, leader_f[0], target):
+        if record_and_stop(history, t, leader_f[0], nfev, max_nfev, target):
             break
         a = a_max - t * (a_max / max_iter)
         gwo_move(rng, X, leaders, a, X)

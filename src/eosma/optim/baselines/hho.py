@@ -41,7 +41,13 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.ops import (
+    clip_bounds,
+    evaluate_budget,
+    record_and_stop,
+    should_stop,
+    update_best,
+)
 from eosma.optim.rng import rand, randint, randn
 
 # run-average share of hawks in a rapid dive: P(|E| < 1)/2 averaged over t, = (ln 2 + 1)/4
@@ -182,8 +188,7 @@ def hho_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                 X[i, j] = P[0, j]
             if should_stop(nfev, max_nfev, gfit, target):
                 break
-        history[t] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t, gfit, nfev, max_nfev, target):
             break
     return gbest, gfit, nfev, nit, history[:nit]
 

@@ -34,6 +34,7 @@ from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders
 from eosma.optim.ops import (
     evaluate_budget,
     initial_evaluation,
+    record_and_stop,
     repair_midpoint,
     should_stop,
     update_best,
@@ -104,8 +105,7 @@ def igwo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                 f[i] = f_dlh[i]
                 X[i, :] = X_dlh[i]
         nit = t + 1
-        history[t] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t, gfit, nfev, max_nfev, target):
             break
     return gbest, gfit, nfev, nit, history[:nit]
 

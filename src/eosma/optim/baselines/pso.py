@@ -33,7 +33,13 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, greedy_select, should_stop, update_best
+from eosma.optim.ops import (
+    clip_bounds,
+    evaluate_budget,
+    greedy_select,
+    record_and_stop,
+    update_best,
+)
 from eosma.optim.rng import rand
 
 
@@ -60,8 +66,7 @@ def pso_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         greedy_select(pbest, pfit, X, f)
         gfit = update_best(gbest, gfit, X, f)
         nit = t
-        history[t - 1] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
         w = w_max - t * (w_max - w_min) / max_iter
         for i in range(N):

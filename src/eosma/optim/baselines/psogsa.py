@@ -43,15 +43,16 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, update_best
 from eosma.optim.rng import rand, randn
 
 _EPS = np.finfo(np.float64).eps
 
 
 @njit(cache=True)
-def _masses(f, M, code_rule):
-    """Gravitational masses M from the fitness f (minimisation)."""
+def _masses(f, M, gsa_force):
+    """Gravitational masses M from the fitness f (minimisation); ``gsa_force``: GSA's printed
+    rule, else the released code's."""
     N = f.shape[0]
     best = f[0]
     worst = f[0]
@@ -60,11 +61,11 @@ def _masses(f, M, code_rule):
             best = f[i]
         if f[i] > worst:
             worst = f[i]
-    total = 5.0 if code_rule else 1.0
+    total = 1.0 if gsa_force else 5.0
     s = 0.0
     if best != worst:
         for i in range(N):
-            M[i] = ((f[i] - 0.99 * worst) if code_rule else (f[i] - worst)) / (best - worst)
+            M[i] = ((f[i] - worst) if gsa_force else (f[i] - 0.99 * worst)) / (best - worst)
             s += M[i]
     if s == 0.0 or s != s:  # equal fitness (or a degenerate sum): equal masses
         for i in range(N):
@@ -76,23 +77,12 @@ def _masses(f, M, code_rule):
 
 
 @njit(cache=True)
-def _acceleration(rng, X, M, G, code_rule, acc):
+def _acceleration(rng, X, M, G, gsa_force, acc):
     N, D = X.shape
     for i in range(N):
         for d in range(D):
             acc[i, d] = 0.0
-        if code_rule:
-            if M[i] == 0.0:
-                continue
-            for d in range(D):
-                xi = X[i, d]
-                s = 0.0
-                for k in range(N):
-                    diff = X[k, d] - xi
-                    if diff != 0.0:
-                        s += rand(rng) * M[k] * (1.0 if diff > 0.0 else -1.0)
-                acc[i, d] = G * s
-        else:
+        if gsa_force:
             for k in range(N):
                 if k == i:
                     continue
@@ -103,6 +93,17 @@ def _acceleration(rng, X, M, G, code_rule, acc):
                 coef = rand(rng) * G * M[k] / (np.sqrt(r2) + _EPS)
                 for d in range(D):
                     acc[i, d] += coef * (X[k, d] - X[i, d])
+        else:
+            if M[i] == 0.0:
+                continue
+            for d in range(D):
+                xi = X[i, d]
+                s = 0.0
+                for k in range(N):
+                    diff = X[k, d] - xi
+                    if diff != 0.0:
+                        s += rand(rng) * M[k] * (1.0 if diff > 0.0 else -1.0)
+                acc[i, d] = G * s
 
 
 @njit(cache=True)
@@ -110,7 +111,7 @@ def psogsa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     c1, c2, G0, alpha, w_min, w_max = params[0], params[1], params[2], params[3], params[4], \
         params[5]
     w_linear = params[6] != 0.0
-    code_rule = params[7] == 0.0
+    gsa_force = params[7] != 0.0
     N, D = X.shape
     X = X.copy()
     V = np.empty((N, D))
@@ -130,12 +131,11 @@ def psogsa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
         gfit = update_best(gbest, gfit, X, f)
         nit = t
-        history[t - 1] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
         G = G0 * np.exp(-alpha * (t - 1) / max_iter)
-        _masses(f, M, code_rule)
-        _acceleration(rng, X, M, G, code_rule, acc)
+        _masses(f, M, gsa_force)
+        _acceleration(rng, X, M, G, gsa_force, acc)
         w = w_max - t * (w_max - w_min) / max_iter
         for i in range(N):
             for j in range(D):

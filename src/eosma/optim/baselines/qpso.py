@@ -42,7 +42,7 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import evaluate_budget, should_stop
+from eosma.optim.ops import evaluate_budget, record_and_stop, should_stop
 from eosma.optim.rng import rand
 
 
@@ -101,8 +101,7 @@ def qpso_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
             if should_stop(nfev, max_nfev, gfit, target):
                 break
         nit = t
-        history[t - 1] = gfit
-        if should_stop(nfev, max_nfev, gfit, target):
+        if record_and_stop(history, t - 1, gfit, nfev, max_nfev, target):
             break
     return G, gfit, nfev, nit, history[:nit]
 

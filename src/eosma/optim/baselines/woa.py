@@ -32,14 +32,14 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_budget, should_stop, update_best
+from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, update_best
 from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)
 def woa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     b, a_max = params[0], params[1]
-    per_dim = params[2] != 0.0
+    rand_per_dim = params[2] != 0.0
     N, D = X.shape
     X = X.copy()
     f = np.empty(N)
@@ -53,8 +53,7 @@ def woa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         nfev += evaluate_budget(problem, X, f, nfev, max_nfev)
         lfit = update_best(leader, lfit, X, f)
         nit = t + 1
-        history[t] = lfit
-        if should_stop(nfev, max_nfev, lfit, target):
+        if record_and_stop(history, t, lfit, nfev, max_nfev, target):
             break
         a = a_max - t * (a_max / max_iter)
         a2 = -1.0 - t / max_iter
@@ -67,7 +66,7 @@ def woa_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
                 if abs(A) >= 1.0:  # search for prey, Eq. 2.7-2.8
                     k = randint(rng, N)
                     for j in range(D):
-                        if per_dim and j > 0:
+                        if rand_per_dim and j > 0:
                             k = randint(rng, N)
                         xr = X[k, j]
                         X[i, j] = xr - A * abs(C * xr - X[i, j])
