@@ -42,20 +42,26 @@ from eosma.optim.eosma import (
     eo_move,
     slime_move,
 )
-from eosma.optim.ops import evaluate_multi_budget, repair_midpoint
-from eosma.optim.pareto import all_finite, archive_update, dominates
+from eosma.optim.ops import archive_buffers, evaluate_multi_budget, repair_midpoint
+from eosma.optim.pareto import (
+    all_finite,
+    archive_stop,
+    archive_update,
+    budget_spent,
+    dominates,
+)
 from eosma.optim.rng import rand, randint
 
 
 @njit(cache=True)
-def _update_pbest(pbest, pF, X, F, dominance):
+def _update_pbest(pbest, pF, X, F, pbest_dominance):
     """Eq. 18: pBest_i ← X_i unless pBest_i is strictly better in every objective (the
-    authors' code); with ``dominance``, only when X_i dominates pBest_i (Eq. 11)."""
+    authors' code); with ``pbest_dominance``, only when X_i dominates pBest_i (Eq. 11)."""
     N, M = F.shape
     for i in range(N):
         if not all_finite(F[i]):
             continue
-        if dominance:
+        if pbest_dominance:
             if not all_finite(pF[i]) or dominates(F[i], pF[i]):
                 pbest[i] = X[i]
                 pF[i] = F[i]
@@ -85,9 +91,9 @@ def _least_crowded(ranks, count):
 
 @njit(cache=True)
 def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
-    z, q, a1, a2, V, GP, sf_lo, sf_hi = params[0], params[1], params[2], params[3], params[4], \
+    z, q, a1, a2, V, GP, sf_min, sf_max = params[0], params[1], params[2], params[3], params[4], \
         params[5], params[6], params[7]
-    dominance = params[8] > 0.5
+    pbest_dominance = params[8] > 0.5
     N, D = X.shape
     M = problem[1]
     X = X.copy()
@@ -95,8 +101,7 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
     F = np.empty((N, M))
     pbest = X.copy()
     pF = np.full((N, M), np.inf)
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     count = 0
     w_scale = np.zeros(N)
@@ -107,9 +112,9 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
         repair_midpoint(X, X_old, lb, ub)
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, X, F, capacity, rng, ranks)
-        _update_pbest(pbest, pF, X, F, dominance)
+        _update_pbest(pbest, pF, X, F, pbest_dominance)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         pool = _least_crowded(ranks, count)
         n_pool = pool.shape[0]
@@ -129,11 +134,11 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
             repair_midpoint(X, X_old, lb, ub)
             nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
             count = archive_update(AX, AF, count, X, F, capacity, rng, ranks)
-            _update_pbest(pbest, pF, X, F, dominance)
-            if nfev >= max_nfev:
+            _update_pbest(pbest, pF, X, F, pbest_dominance)
+            if budget_spent(nfev, max_nfev):
                 break
             X_old[:, :] = X
-            difference_mutation(X, pbest, sf_lo, sf_hi, rng)
+            difference_mutation(X, pbest, sf_min, sf_max, rng)
     return AX[:count].copy(), AF[:count].copy(), nfev, nit
 
 

@@ -33,6 +33,19 @@ def all_finite(v):
     return ok
 
 
+@njit(cache=True, inline="always")
+def budget_spent(nfev, max_nfev):
+    """The stop test of a multi-objective iteration: the evaluation budget is spent."""
+    return nfev >= max_nfev
+
+
+@njit(cache=True, inline="always")
+def archive_stop(nfev, max_nfev, count):
+    """The stop test of an archive-led multi-objective iteration, after its archive update:
+    the budget is spent, or the archive is still empty (no finite point to lead the moves)."""
+    return nfev >= max_nfev or count == 0
+
+
 @njit(cache=True)
 def compact(AX, AF, keep, n):
     """Move the rows i < n of AX and AF with keep[i] to the front, in order; returns how many."""

@@ -55,8 +55,8 @@ from numba import njit, uint64
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import archive_update, select_leader
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import archive_stop, archive_update, select_leader
 from eosma.optim.rng import next_u64, rand, randint
 
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
@@ -154,8 +154,7 @@ def moalo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     M = problem[1]
     X = X.copy()
     F = np.empty((N, M))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     RA = np.empty(D)
     RE = np.empty(D)
@@ -167,7 +166,7 @@ def moalo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, X, F, capacity, rng, ranks, RANK_DIVISOR)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         antlion = 0
         elite = select_leader(count, ranks, rng) if code_variant else 0

@@ -48,8 +48,13 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import evaluate_multi_budget, levy_flight, uniform_population
-from eosma.optim.pareto import archive_update, roulette, select_leader
+from eosma.optim.ops import (
+    archive_buffers,
+    evaluate_multi_budget,
+    levy_flight,
+    uniform_population,
+)
+from eosma.optim.pareto import archive_stop, archive_update, roulette, select_leader
 from eosma.optim.rng import rand
 
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
@@ -129,8 +134,7 @@ def moda_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     X = X.copy()
     DX = uniform_population(rng, lb, ub, N)
     F = np.empty((N, M))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     r = np.empty(D)
     vmax = np.empty(D)
@@ -147,7 +151,7 @@ def moda_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, X, F, capacity, rng, ranks, RANK_DIVISOR)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         food = AX[select_leader(count, ranks, rng)].copy()
         enemy = AX[roulette(ranks[:count].astype(np.float64), count, rng)].copy()

@@ -54,7 +54,7 @@ from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._nds import first_front
 from eosma.optim.baselines._sbx import polynomial_mutation, sbx
 from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import all_finite
+from eosma.optim.pareto import all_finite, budget_spent
 from eosma.optim.rng import randint
 
 
@@ -125,13 +125,13 @@ def tchebycheff(f, w, z):
 
 @njit(cache=True)
 def moead_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
-    T_param, pc, eta_c, eta_m, pm_dim = params[0], params[1], params[2], params[3], params[4]
+    T, pc, eta_c, eta_m, pm_dim = params[0], params[1], params[2], params[3], params[4]
     M = problem[1]
     W = uniform_weights(X.shape[0], M)
     N = W.shape[0]
     D = X.shape[1]
-    T = min(max(int(T_param), 2), N)
-    B = neighbourhoods(W, T)
+    n_neigh = min(max(int(T), 2), N)  # T, within [2, N]
+    B = neighbourhoods(W, n_neigh)
     pm = pm_dim / D
     P = X[:N].copy()
     F = np.empty((N, M))
@@ -142,15 +142,15 @@ def moead_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
             if np.isfinite(F[i, k]):
                 z[k] = min(z[k], F[i, k])
     nit = 0
-    if nfev < max_nfev:
+    if not budget_spent(nfev, max_nfev):
         Y = np.empty((1, D))
         FY = np.empty((1, M))
         c2 = np.empty(D)
         for t in range(1, max_iter + 1):
             nit = t
             for i in range(N):
-                a = randint(rng, T)
-                b = randint(rng, T - 1)
+                a = randint(rng, n_neigh)
+                b = randint(rng, n_neigh - 1)
                 if b >= a:
                     b += 1
                 sbx(P[B[i, a]], P[B[i, b]], lb, ub, eta_c, pc, rng, Y[0], c2)
@@ -161,14 +161,14 @@ def moead_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
                 if all_finite(y_f):
                     for k in range(M):
                         z[k] = min(z[k], y_f[k])
-                    for jj in range(T):
+                    for jj in range(n_neigh):
                         j = B[i, jj]
                         if tchebycheff(y_f, W[j], z) <= tchebycheff(F[j], W[j], z):
                             P[j] = Y[0]
                             F[j] = y_f
-                if nfev >= max_nfev:
+                if budget_spent(nfev, max_nfev):
                     break
-            if nfev >= max_nfev:
+            if budget_spent(nfev, max_nfev):
                 break
     AX, AF = first_front(P, F, capacity)
     return AX, AF, nfev, nit

@@ -46,7 +46,8 @@ from eosma.optim.baselines._grid import (
     grid_select,
     merge_nondominated,
 )
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import archive_stop, budget_spent
 from eosma.optim.rng import rand
 
 
@@ -85,8 +86,7 @@ def mogwo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     M = problem[1]
     X = X.copy()
     F = np.empty((N, M))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     idx = np.zeros(capacity + N, dtype=np.int64)
     active = np.ones(capacity + N, dtype=np.bool_)
     nfev = evaluate_multi_budget(problem, X, F, 0, max_nfev)
@@ -95,7 +95,7 @@ def mogwo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     grid_index(AF, count, edges, idx)
     count, edges = _truncate(AX, AF, idx, count, capacity, edges, n_edges, alpha, gamma, rng)
     nit = 0
-    if nfev >= max_nfev or count == 0:
+    if archive_stop(nfev, max_nfev, count):
         return AX[:count].copy(), AF[:count].copy(), nfev, nit
     for t in range(1, max_iter + 1):
         a = 2.0 - t * (2.0 / max_iter)
@@ -117,7 +117,7 @@ def mogwo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         count, edges = _truncate(AX, AF, idx, count, capacity, edges, n_edges, alpha, gamma,
                                  rng)
         nit = t
-        if nfev >= max_nfev:
+        if budget_spent(nfev, max_nfev):
             break
     return AX[:count].copy(), AF[:count].copy(), nfev, nit
 

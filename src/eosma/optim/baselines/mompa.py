@@ -45,8 +45,8 @@ from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import mantegna_sigma
 from eosma.optim.baselines.mpa import fads_effect, mpa_schedule, prey_move
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import archive_update, dominates, select_leader
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import archive_stop, archive_update, dominates, select_leader
 
 
 @njit(cache=True)
@@ -71,7 +71,7 @@ def elite_from_archive(AX, count, ranks, rng, elite):
 
 @njit(cache=True)
 def mompa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
-    P, fads, divisor = params[0], params[1], params[2]
+    P, FADs, divisor = params[0], params[1], params[2]
     N, D = X.shape
     M = problem[1]
     prey = X.copy()
@@ -82,8 +82,7 @@ def mompa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     step = np.empty((N, D))
     perm1 = np.empty(N, dtype=np.int64)
     perm2 = np.empty(N, dtype=np.int64)
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     count = 0
     sigma = mantegna_sigma(1.5)
@@ -94,7 +93,7 @@ def mompa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         nfev += evaluate_multi_budget(problem, prey, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, prey, F, capacity, rng, ranks, divisor)
         nit = it + 1
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         if it == 0:
             prey_old[:, :] = prey
@@ -107,13 +106,13 @@ def mompa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         clip_bounds(prey, lb, ub)
         nfev += evaluate_multi_budget(problem, prey, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, prey, F, capacity, rng, ranks, divisor)
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         if it == 0:
             prey_old[:, :] = prey
             F_old[:, :] = F
         pareto_memory(prey, F, prey_old, F_old)
-        fads_effect(prey, lb, ub, CF, fads, step, perm1, perm2, rng)  # eddies and FADs, Eq. 16
+        fads_effect(prey, lb, ub, CF, FADs, step, perm1, perm2, rng)  # eddies and FADs, Eq. 16
     return AX[:count].copy(), AF[:count].copy(), nfev, nit
 
 

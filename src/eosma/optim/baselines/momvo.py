@@ -52,8 +52,8 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import archive_update, select_leader
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import archive_stop, archive_update, select_leader
 from eosma.optim.rng import rand
 
 
@@ -110,7 +110,7 @@ def white_hole(prefix_max, total, rng):
 
 @njit(cache=True)
 def momvo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
-    wep_min, wep_max, p_exp, divisor = params[0], params[1], params[2], params[3]
+    WEP_min, WEP_max, p, divisor = params[0], params[1], params[2], params[3]
     N, D = X.shape
     M = problem[1]
     U = X.copy()
@@ -120,20 +120,19 @@ def momvo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     order = np.empty(N, dtype=np.int64)
     sorted_U = np.empty((N, D))
     prefix_max = np.empty(N)
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     count = 0
     nfev = 0
     nit = 0
     for t in range(1, max_iter + 1):
-        wep = wep_min + t * ((wep_max - wep_min) / max_iter)  # Eq. 3.3
-        tdr = 1.0 - t ** (1.0 / p_exp) / max_iter ** (1.0 / p_exp)  # Eq. 3.4
+        wep = WEP_min + t * ((WEP_max - WEP_min) / max_iter)  # Eq. 3.3
+        tdr = 1.0 - t ** (1.0 / p) / max_iter ** (1.0 / p)  # Eq. 3.4
         clip_bounds(U, lb, ub)
         nfev += evaluate_multi_budget(problem, U, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, U, F, capacity, rng, ranks, divisor)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         sorted_rates(F, order, S, NI)
         for i in range(N):

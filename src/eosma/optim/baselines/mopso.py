@@ -55,8 +55,14 @@ from eosma.optim.baselines._grid import (
     grid_select,
     merge_nondominated,
 )
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import all_finite, dominates, nondominated_mask
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import (
+    all_finite,
+    archive_stop,
+    budget_spent,
+    dominates,
+    nondominated_mask,
+)
 from eosma.optim.rng import rand, randint
 
 
@@ -92,8 +98,7 @@ def mopso_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     X = X.copy()
     V = np.zeros((N, D))
     F = np.empty((N, M))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     idx = np.zeros(capacity + N, dtype=np.int64)
     active = np.ones(capacity + N, dtype=np.bool_)
     Xm = np.empty((N, D))
@@ -107,7 +112,7 @@ def mopso_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     count = merge_nondominated(AX, AF, 0, X, F)
     count = _regrid(AX, AF, idx, count, capacity, n_edges, alpha, gamma, rng)
     nit = 0
-    if nfev >= max_nfev or count == 0:
+    if archive_stop(nfev, max_nfev, count):
         return AX[:count].copy(), AF[:count].copy(), nfev, nit
     for t in range(1, max_iter + 1):
         for i in range(N):
@@ -155,7 +160,7 @@ def mopso_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
             count = merge_nondominated(AX, AF, count, X, F)
         count = _regrid(AX, AF, idx, count, capacity, n_edges, alpha, gamma, rng)
         nit = t
-        if nfev >= max_nfev:
+        if budget_spent(nfev, max_nfev):
             break
         w *= wdamp
     return AX[:count].copy(), AF[:count].copy(), nfev, nit

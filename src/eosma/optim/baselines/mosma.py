@@ -77,8 +77,8 @@ from eosma.optim.baselines._nds import (
     first_front,
 )
 from eosma.optim.baselines.sma import approach_food, draw_weights, relocate, sma_coefficients
-from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import all_finite
+from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
+from eosma.optim.pareto import all_finite, archive_stop, budget_spent
 from eosma.optim.rng import rand, randint
 
 _EPS = np.finfo(np.float64).eps
@@ -188,7 +188,7 @@ def _premkumar_kernel(problem, lb, ub, X0, max_iter, max_nfev, capacity, rng, z)
     food = np.empty(D)
     nit = 0
     for t in range(1, max_iter + 1):
-        if nfev >= max_nfev:
+        if budget_spent(nfev, max_nfev):
             break
         nit = t
         # weights: ranked on S[:, 0] (sort(Sol) reads its first column), one rand per agent
@@ -240,16 +240,15 @@ def _premkumar_kernel(problem, lb, ub, X0, max_iter, max_nfev, capacity, rng, z)
 
 @njit(cache=True)
 def mosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
-    z = params[0]
-    if params[1] != 0.0:
+    z, code_variant = params[0], params[1] != 0.0
+    if code_variant:
         return _premkumar_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, z)
     N, D = X.shape
     M = problem[1]
     X = X.copy()
     F = np.empty((N, M))
     W = np.ones((N, D))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     count = 0
     nfev = 0
     nit = 0
@@ -258,7 +257,7 @@ def mosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_merge(AX, AF, count, X, F, capacity)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         nds_weights(F, W, rng)
         b_idx = food_index(AF, count, rng)

@@ -39,8 +39,8 @@ from numba import njit
 
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
-from eosma.optim.ops import clip_row, evaluate_multi_budget
-from eosma.optim.pareto import archive_update, select_leader
+from eosma.optim.ops import archive_buffers, clip_row, evaluate_multi_budget
+from eosma.optim.pareto import archive_stop, archive_update, select_leader
 from eosma.optim.rng import rand
 
 
@@ -68,8 +68,7 @@ def mssa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     M = problem[1]
     X = X.copy()
     F = np.empty((N, M))
-    AX = np.empty((capacity + N, D))
-    AF = np.empty((capacity + N, M))
+    AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
     count = 0
     nfev = 0
@@ -79,7 +78,7 @@ def mssa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         nfev += evaluate_multi_budget(problem, X, F, nfev, max_nfev)
         count = archive_update(AX, AF, count, X, F, capacity, rng, ranks, divisor)
         nit = t
-        if nfev >= max_nfev or count == 0:
+        if archive_stop(nfev, max_nfev, count):
             break
         food = select_leader(count, ranks, rng)
         salp_chain_move(X, AX[food].copy(), c1, lb, ub, rng)

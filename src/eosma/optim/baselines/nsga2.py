@@ -51,7 +51,7 @@ from eosma.optim.baselines._nds import (
 )
 from eosma.optim.baselines._sbx import polynomial_mutation, sbx
 from eosma.optim.ops import clip_bounds, evaluate_multi_budget
-from eosma.optim.pareto import all_finite
+from eosma.optim.pareto import all_finite, budget_spent
 from eosma.optim.rng import permutation, rand
 
 
@@ -141,7 +141,7 @@ def nsga2_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     P = X.copy()
     F = np.empty((N, M))
     nfev = evaluate_multi_budget(problem, P, F, 0, max_nfev)
-    if nfev >= max_nfev:
+    if budget_spent(nfev, max_nfev):
         AX, AF = first_front(P, F, capacity)
         return AX, AF, nfev, 0
     RX = np.empty((2 * N, D))
@@ -163,7 +163,7 @@ def nsga2_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
         RF[N:] = FQ
         _survive(RX, RF, 2 * N, N, P, F, rank, crowd)
         nit = t
-        if nfev >= max_nfev:
+        if budget_spent(nfev, max_nfev):
             break
     AX, AF = first_front(P, F, capacity)
     return AX, AF, nfev, nit
