@@ -107,7 +107,7 @@ class Store:
     def __init__(self, path: Path, lock: FolderLock | None = None) -> None:
         self.path = path
         self._lock = lock
-        self._conn: sqlite3.Connection | None = None
+        self._connection: sqlite3.Connection | None = None
         self._multiobjective: bool | None = None
         try:
             self._connect()
@@ -115,9 +115,16 @@ class Store:
             self.close()
             raise
 
+    @property
+    def _conn(self) -> sqlite3.Connection:
+        """The open connection; using a closed store is a bug (as sqlite3 reports it)."""
+        if self._connection is None:
+            raise sqlite3.ProgrammingError(f"the results store {self.path} is closed")
+        return self._connection
+
     @translated
     def _connect(self) -> None:
-        self._conn = sqlite3.connect(self.path, timeout=30)
+        self._connection = sqlite3.connect(self.path, timeout=30)
         if self._tables() - _TABLES:  # before anything is written into another's file
             raise not_a_store(self.path)
         self._conn.execute("PRAGMA journal_mode=WAL")
@@ -212,9 +219,9 @@ class Store:
         return store
 
     def close(self) -> None:
-        if self._conn is not None:
-            self._conn.close()
-            self._conn = None
+        if self._connection is not None:
+            self._connection.close()
+            self._connection = None
         if self._lock is not None:
             self._lock.release()
             self._lock = None
@@ -376,7 +383,8 @@ class Store:
                 "host, fingerprint) VALUES (?, 'running', ?, ?, ?, ?, ?, ?)",
                 (time.time(), executor, slots, todo, os.getpid(), host_name(),
                  None if fingerprint is None else _dumps(dict(fingerprint))))
-        return int(cur.lastrowid)
+        assert cur.lastrowid is not None  # an INSERT sets it
+        return cur.lastrowid
 
     @translated
     def finish_session(self, session: int, **fields: Any) -> None:
