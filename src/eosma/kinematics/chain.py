@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from eosma.checks import real_array
 from eosma.kinematics import _kernels
@@ -14,7 +15,7 @@ from eosma.kinematics import _kernels
 MAX_EXTENT = 1e4  # m or rad: no real arm has a link offset or a joint limit beyond this
 
 
-def check_limits(lower: Sequence[float], upper: Sequence[float], joints: Sequence[str]) -> None:
+def check_limits(lower: Iterable[float], upper: Iterable[float], joints: Iterable[str]) -> None:
     """Joint limits a solver can sample: finite, lower ≤ upper, each within ±MAX_EXTENT (a
     span like ±1e308 overflows to inf); each message names its joint by ``joints``."""
     for joint, lo, hi in zip(joints, lower, upper, strict=True):
@@ -95,24 +96,24 @@ class Chain:
             q.setflags(write=False)
             configs[key] = q
         object.__setattr__(self, "named_configurations", MappingProxyType(configs))
-        for attr, value in (("frames", frames), ("joint_types", jt), ("lower", lower),
-                            ("upper", upper), ("joint_names", names)):
-            if isinstance(value, np.ndarray):
-                value.setflags(write=False)
-            object.__setattr__(self, attr, value)
+        for attr, array in (("frames", frames), ("joint_types", jt), ("lower", lower),
+                            ("upper", upper)):
+            array.setflags(write=False)
+            object.__setattr__(self, attr, array)
+        object.__setattr__(self, "joint_names", names)
 
     # ----------------------------------------------------------------- construction
     @classmethod
     def from_dh(
         cls,
         name: str,
-        a: Sequence[float],
-        alpha: Sequence[float],
-        d: Sequence[float],
-        lower: Sequence[float],
-        upper: Sequence[float],
+        a: ArrayLike,
+        alpha: ArrayLike,
+        d: ArrayLike,
+        lower: ArrayLike,
+        upper: ArrayLike,
         *,
-        offset: Sequence[float] | None = None,
+        offset: ArrayLike | None = None,
         convention: str = "standard",
         base: np.ndarray | None = None,
         tool: np.ndarray | None = None,
@@ -149,7 +150,8 @@ class Chain:
             mats[-1] = mats[-1] @ np.asarray(tool, dtype=float)
         frames = np.stack([m[:3, :] for m in mats])
         return cls(name=name, frames=frames, joint_types=np.zeros(n, dtype=np.int64),
-                   lower=lower, upper=upper, **kwargs)
+                   lower=np.asarray(lower, dtype=np.float64),
+                   upper=np.asarray(upper, dtype=np.float64), **kwargs)
 
     # ----------------------------------------------------------------- queries
     @property

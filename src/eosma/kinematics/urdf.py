@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -93,8 +94,8 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         raise URDFError(f"malformed URDF: {exc}") from None
     joints = model.robot.joints
     links = {link.name for link in model.robot.links}
-    parent_joint: dict[str, object] = {}
-    children: dict[str, list] = {}
+    parent_joint: dict[str, Any] = {}  # yourdfpy's Joint objects (yourdfpy is untyped)
+    children: dict[str, list[Any]] = {}
     for j in joints:
         if j.child in parent_joint:
             raise URDFError(f"link {j.child!r} has two parent joints: not a tree")
@@ -113,9 +114,9 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         if len(roots) != 1:
             raise URDFError(f"URDF has {len(roots)} root links; give base_link")
         base_link = roots[0]
-    for what, link in (("base", base_link), ("tip", tip_link)):
-        if link is not None and link not in links:
-            raise URDFError(f"{what} link {link!r} is not in the URDF; links: "
+    for what, given in (("base", base_link), ("tip", tip_link)):
+        if given is not None and given not in links:
+            raise URDFError(f"{what} link {given!r} is not in the URDF; links: "
                             f"{', '.join(sorted(links))}")
     if tip_link is None:
         tip_link = base_link
@@ -137,7 +138,10 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
     path.reverse()
 
     mats = [np.eye(4)]
-    types, lower, upper, names = [], [], [], []
+    types: list[int] = []
+    lower: list[float] = []
+    upper: list[float] = []
+    names: list[str] = []
     for j in path:
         origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
         if j.type == "fixed":
@@ -170,6 +174,6 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         raise URDFError(f"no moving joint between {base_link!r} and {tip_link!r}")
     frames = np.stack([m[:3, :] for m in mats])
     return Chain(name=name or model.robot.name or "urdf", frames=frames,
-                 joint_types=np.array(types, dtype=np.int64), lower=lower, upper=upper,
-                 joint_names=tuple(names),
+                 joint_types=np.array(types, dtype=np.int64), lower=np.array(lower),
+                 upper=np.array(upper), joint_names=tuple(names),
                  description=f"URDF {model.robot.name}: {base_link} → {tip_link}")
