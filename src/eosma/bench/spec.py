@@ -52,7 +52,7 @@ import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from eosma.bench.arm import UrdfSource
 from eosma.bench.errors import SpecError
@@ -83,6 +83,13 @@ _TOP_KEYS = ("name", "robot", "urdf", "base_link", "tip_link", "urdf_sha256", "m
 _SO_KEYS = ("success_threshold", "max_failures", "budget")
 _MO_KEYS = ("archive_size", "ref")
 _TARGET_KEYS = ("count", "seed", "file", "pose", "values")
+T = TypeVar("T")
+
+
+def _filled(value: T | None, name: str) -> T:
+    if value is None:  # archive_size and ref on a single-objective spec
+        raise SpecError(f"{name} is not set in this spec")
+    return value
 
 
 def check_size(spec: ExperimentSpec, n_targets: int) -> None:
@@ -174,8 +181,9 @@ class ExperimentSpec:
             if self.targets.single_pose:
                 raise SpecError("targets.pose / targets.values are for mode = \"biobjective\"; "
                                 "give a count or a file")
-        if self.targets.single_pose or self.targets.count is not None:
-            check_size(self, 1 if self.targets.single_pose else self.targets.count)
+        n_targets = 1 if self.targets.single_pose else self.targets.count
+        if n_targets is not None:
+            check_size(self, n_targets)
 
     def _check_multiobjective(self) -> None:
         if self.budget != "iterations":
@@ -198,15 +206,36 @@ class ExperimentSpec:
             ref = PAPER_POSES[pose][1]
         if not isinstance(ref, list | tuple) or len(ref) != 2:
             raise SpecError(f"ref must be two numbers [r1, r2], got {ref!r}")
-        ref = tuple(number(v, "ref") for v in ref)
+        ref = (number(ref[0], "ref"), number(ref[1], "ref"))
         if min(ref) <= 0:
             raise SpecError(f"ref must be positive (errors are ≥ 0), got {list(ref)}")
         object.__setattr__(self, "ref", ref)
 
+    # typed views of the fields __post_init__ fills in (None only as constructor arguments)
+    @property
+    def population(self) -> int:
+        """``pop_size``, the mode's default filled in."""
+        return _filled(self.pop_size, "pop_size")
+
+    @property
+    def iterations(self) -> int:
+        """``max_iter``, the mode's default filled in."""
+        return _filled(self.max_iter, "max_iter")
+
+    @property
+    def archive_capacity(self) -> int:
+        """``archive_size`` of a bi-objective spec (the default filled in)."""
+        return _filled(self.archive_size, "archive_size")
+
+    @property
+    def hv_ref(self) -> tuple[float, float]:
+        """``ref``, the HV reference point of a bi-objective spec (the default filled in)."""
+        return _filled(self.ref, "ref")
+
     @property
     def max_nfev(self) -> int | None:
         """Each metaheuristic run's evaluations under ``budget = "nfev"`` (N·T), else None."""
-        return self.pop_size * self.max_iter if self.budget == "nfev" else None
+        return self.population * self.iterations if self.budget == "nfev" else None
 
     def chain(self):
         """The experiment's arm (:class:`~eosma.kinematics.Chain`)."""
@@ -226,7 +255,7 @@ class ExperimentSpec:
                     "algorithms": [a.to_dict() for a in self.algorithms], "runs": self.runs,
                     "pop_size": self.pop_size, "max_iter": self.max_iter,
                     "archive_size": self.archive_size, "metric": self.metric,
-                    "ref": list(self.ref), "seed": self.seed}
+                    "ref": list(self.hv_ref), "seed": self.seed}
         if self.budget != "iterations":
             extra["budget"] = self.budget
         return {"name": self.name, "robot": self.robot, **extra, "mode": self.mode,
@@ -356,6 +385,6 @@ def paper_pose(spec: ExperimentSpec) -> str | None:
     from eosma.ik.pareto import PAPER_POSES
 
     for name, (pose, _) in PAPER_POSES.items():
-        if np.allclose(spec.targets.values, pose, rtol=0, atol=1e-9):
+        if np.allclose(spec.targets.vector(), pose, rtol=0, atol=1e-9):
             return name
     return None

@@ -167,6 +167,7 @@ class TargetSpec:
             return self.values
         from eosma.ik.pareto import PAPER_POSES
 
+        assert self.pose is not None, "not a single-pose target"
         return tuple(float(v) for v in PAPER_POSES[self.pose][0])
 
     def to_dict(self) -> dict[str, Any]:

@@ -36,7 +36,7 @@ import numpy as np
 
 from eosma.checks import Param
 from eosma.objectives import Problem
-from eosma.optim.base import AlgorithmSpec
+from eosma.optim.base import AlgorithmParameters
 
 
 class AskTellOptimizer(Protocol):
@@ -48,7 +48,7 @@ class AskTellOptimizer(Protocol):
 
 
 @dataclass(frozen=True)
-class AskTellAlgorithm:
+class AskTellAlgorithm(AlgorithmParameters):
     """A Python ask/tell optimizer with the parameters, presets and citation of an
     :class:`~eosma.optim.base.AlgorithmSpec` (and its checks): ``make`` builds the optimizer
     of one run (see the module text), ``domains`` its parameters (name →
@@ -73,20 +73,12 @@ class AskTellAlgorithm:
             raise TypeError(f"{self.name}: make must be a callable "
                             "make(dim, lower, upper, rng, pop_size, max_iter, **params) that "
                             f"returns an optimizer with ask() and tell(X, f), got {self.make!r}")
-        AlgorithmSpec.__post_init__(self)  # type: ignore[arg-type]
+        self._init_parameters()
 
     @property
     def compiled(self) -> bool:
         """False: a Python loop, not a compiled kernel (times not comparable)."""
         return False
-
-    # The parameter handling of AlgorithmSpec, shared as is (it reads name, domains, presets,
-    # pop_size, max_iter, min_pop_size and evals_per_iter only).
-    pop_domain = AlgorithmSpec.pop_domain
-    all_domains = AlgorithmSpec.all_domains
-    check = AlgorithmSpec.check
-    resolve = AlgorithmSpec.resolve
-    budget = AlgorithmSpec.budget
 
 
 def _asked(spec: AskTellAlgorithm, X: Any, lb: np.ndarray, ub: np.ndarray) -> np.ndarray:

@@ -49,25 +49,22 @@ ARCHIVE_SIZE = Param(None, 1, MAX_POP, integer=True, note="default: pop_size")
 TARGET = Param(None, -np.inf, np.inf, low_open=False, note="default: -∞, no target")
 
 
-@dataclass(frozen=True)
-class AlgorithmSpec:
-    """An algorithm: its compiled kernel, parameters (name → :class:`~eosma.checks.Param`,
-    the default and domain of its source paper) and citation. ``params`` is name → default,
-    in the kernel's order."""
+class AlgorithmParameters:
+    """The parameter handling that :class:`AlgorithmSpec` and
+    :class:`~eosma.optim.ask_tell.AskTellAlgorithm` share: it reads only the attributes
+    declared here (the fields of both)."""
 
     name: str
-    kernel: Callable
     domains: Mapping[str, Param]
     pop_size: int
     max_iter: int
-    citation: str
-    multiobjective: bool = False
-    presets: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
-    evals_per_iter: Callable[[int, Mapping[str, float]], float] | None = None
-    min_pop_size: int = 2
-    params: Mapping[str, float] = field(init=False, repr=False)
+    presets: Mapping[str, Mapping[str, Any]]
+    evals_per_iter: Callable[[int, Mapping[str, float]], float] | None
+    min_pop_size: int
+    params: Mapping[str, float]
 
-    def __post_init__(self) -> None:
+    def _init_parameters(self) -> None:
+        """Check the domains and presets; freeze ``domains`` and set ``params``."""
         for key, domain in dict(self.domains).items():
             if not isinstance(domain, Param):
                 raise TypeError(f"{self.name}: parameter {key!r} needs an eosma.checks.Param "
@@ -77,12 +74,6 @@ class AlgorithmSpec:
             {k: p.default for k, p in self.domains.items()}))
         for preset in self.presets:
             self.resolve(preset, {})
-
-    @property
-    def compiled(self) -> bool:
-        """Whether the kernel is numba-compiled (its times compare with the built-ins'); an
-        ask/tell optimizer (:mod:`eosma.optim.ask_tell`) is not."""
-        return hasattr(self.kernel, "signatures")
 
     @property
     def pop_domain(self) -> Param:
@@ -129,6 +120,34 @@ class AlgorithmSpec:
     def budget(self, pop_size: int, max_iter: int, params: Mapping[str, float]) -> int:
         """Evaluations of a full run (an estimate where an algorithm's cost is random)."""
         return round(self.evaluations_per_iteration(pop_size, params) * max_iter)
+
+
+@dataclass(frozen=True)
+class AlgorithmSpec(AlgorithmParameters):
+    """An algorithm: its compiled kernel, parameters (name → :class:`~eosma.checks.Param`,
+    the default and domain of its source paper) and citation. ``params`` is name → default,
+    in the kernel's order."""
+
+    name: str
+    kernel: Callable
+    domains: Mapping[str, Param]
+    pop_size: int
+    max_iter: int
+    citation: str
+    multiobjective: bool = False
+    presets: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    evals_per_iter: Callable[[int, Mapping[str, float]], float] | None = None
+    min_pop_size: int = 2
+    params: Mapping[str, float] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._init_parameters()
+
+    @property
+    def compiled(self) -> bool:
+        """Whether the kernel is numba-compiled (its times compare with the built-ins'); an
+        ask/tell optimizer (:mod:`eosma.optim.ask_tell`) is not."""
+        return hasattr(self.kernel, "signatures")
 
 
 @dataclass
