@@ -20,7 +20,7 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
     from eosma.optim import get_algorithm
     from eosma.optim.base import ARCHIVE_SIZE
 
-    loaded = {}
+    loaded: dict[str, Any] = {}
     for entry in spec.algorithms:
         own = not spec.multiobjective and entry.method.upper() in OWN_METHODS
         if own:  # eosma's own IK methods: no algorithm parameters
@@ -42,7 +42,7 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
         if unknown:
             raise SpecError(f"{entry.label}: {algo.name} has no parameter "
                             f"{', '.join(unknown)}; parameters: {', '.join(algo.params)}")
-        if spec.pop_size < algo.min_pop_size:
+        if spec.population < algo.min_pop_size:
             raise SpecError(f"{entry.label}: {algo.name} needs pop_size ≥ {algo.min_pop_size}, "
                             f"the spec has {spec.pop_size}")
         try:  # every value in its domain before any worker starts
@@ -50,7 +50,7 @@ def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
             if spec.max_nfev is not None:
                 from eosma.ik.paper_rule import equal_nfev_iterations
 
-                max_iter = equal_nfev_iterations(algo.name, spec.mode, spec.pop_size,
+                max_iter = equal_nfev_iterations(algo.name, spec.mode, spec.population,
                                                  spec.max_nfev, **entry.params)
             algo.resolve(None, {"pop_size": spec.pop_size, "max_iter": max_iter,
                                 **entry.params})

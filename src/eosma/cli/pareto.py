@@ -62,7 +62,7 @@ def cmd_pareto(args: argparse.Namespace) -> int:
         return 0
     print(f"{res.method}: {len(res.F)} non-dominated solutions, {res.nfev} evaluations, "
           f"{res.time_s * 1e3:.0f} ms (seed {res.seed})")
-    if res.hypervolume is not None:
+    if res.hypervolume is not None and res.ref is not None:  # one is set with the other
         print(f"hypervolume {res.hypervolume:.6f} (reference point {res.ref[0]}, {res.ref[1]})")
     print(f"{'':3}{'position error (m)':>20}{'orientation error (rad)':>25}")
     for i, f in enumerate(res.F):

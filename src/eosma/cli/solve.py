@@ -174,7 +174,8 @@ def _solve_batch(args: argparse.Namespace) -> int:
     m = targets.shape[0]
     with _progress(m, f"solving {m} targets") as on_progress:
         res = solve_ik_batch(chain, targets, seed=args.seed, max_failures=args.max_failures,
-                             mode=args.mode, on_progress=on_progress, **starts)
+                             mode=args.mode, on_progress=on_progress, x0=starts.get("x0"),
+                             q_ref=starts.get("q_ref"))
     unit = args.angle_unit
     solved = int(res.success.sum())
     data = {"seed": res.seed, "time_s": res.time_s, "mode": res.mode, "angle_unit": unit,

@@ -30,7 +30,8 @@ def seed_sequence(seed) -> tuple[np.random.SeedSequence, int | None]:
         return seed, None
     if seed is None:
         ss = np.random.SeedSequence()
-        return ss, int(ss.entropy)
+        assert isinstance(ss.entropy, int)  # drawn entropy is one int (numpy types it wider)
+        return ss, ss.entropy
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     return np.random.SeedSequence(int(seed)), int(seed)
@@ -54,7 +55,7 @@ def resolve(algorithm: str, mode: str, *, preset: str | None = None,
 
 
 def equal_nfev_iterations(algorithm: str, mode: str, pop_size: int, max_nfev: int,
-                          **params: float) -> int:
+                          **params: Any) -> int:
     """Iterations in which ``algorithm`` (with its settings for ``mode``, at ``pop_size``)
     spends ``max_nfev`` evaluations, ⌈max_nfev / evaluations per iteration⌉: with that
     ``max_iter`` and the cap ``max_nfev``, its schedule (t / max_t) runs to its end when the
@@ -77,8 +78,8 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
         mode = "pose" if tgt.has_orientation else "position"
     if mode not in SCENARIOS:
         raise ValueError(f"unknown mode {mode!r}; choose 'position' or 'pose'")
-    max_failures = _MAX_FAILURES.check(MAX_FAILURES if max_failures is None else max_failures,
-                                       "max_failures")
+    max_failures = int(_MAX_FAILURES.check(
+        MAX_FAILURES if max_failures is None else max_failures, "max_failures"))
     success_threshold = _THRESHOLD.check(
         SUCCESS_THRESHOLD if success_threshold is None else success_threshold,
         "success_threshold")

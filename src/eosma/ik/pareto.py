@@ -80,7 +80,7 @@ def pareto_ik(
     pop_size: int = MO_BUDGET[0],
     max_iter: int = MO_BUDGET[1],
     archive_size: int = MO_ARCHIVE,
-    **params: float,
+    **params: Any,  # the algorithm's parameters (minimize_multi takes other keywords too)
 ) -> ParetoResult:
     """Pareto front of (position error, orientation error) for a pose ``target``.
 

@@ -4,6 +4,7 @@ wraps too), and the knee point of a front."""
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 def _front(F: np.ndarray) -> np.ndarray:
@@ -15,15 +16,16 @@ def _front(F: np.ndarray) -> np.ndarray:
     return F
 
 
-def hypervolume(F: np.ndarray, ref: np.ndarray) -> float:
+def hypervolume(F: np.ndarray, ref: ArrayLike) -> float:
     """Hypervolume (minimisation) dominated by F and bounded by the reference point ``ref``."""
     import moocore
 
     F = _front(F)
-    ref = np.asarray(ref, dtype=float).reshape(-1)
-    if ref.shape[0] != F.shape[1]:
-        raise ValueError(f"reference point has {ref.shape[0]} values for {F.shape[1]} objectives")
-    return float(moocore.hypervolume(F, ref=ref))
+    point = np.asarray(ref, dtype=float).reshape(-1)
+    if point.shape[0] != F.shape[1]:
+        raise ValueError(f"reference point has {point.shape[0]} values for {F.shape[1]} "
+                         "objectives")
+    return float(moocore.hypervolume(F, ref=point))
 
 
 def igd(F: np.ndarray, reference_front: np.ndarray) -> float:

@@ -59,7 +59,7 @@ def _prepare(method: str, problem: Problem, multiobjective: bool, seed: Seed,
     if not multiobjective and problem.n_obj != 1:
         raise ValueError(f"problem has {problem.n_obj} objectives; {spec.name} needs one")
     settings = spec.resolve(preset, {"pop_size": pop_size, "max_iter": max_iter, **params})
-    budget = INT_MAX if max_nfev is None else spec.check("max_nfev", max_nfev, MAX_NFEV)
+    budget = INT_MAX if max_nfev is None else int(spec.check("max_nfev", max_nfev, MAX_NFEV))
     return _Run(spec, settings, int(settings["pop_size"]), int(settings["max_iter"]), budget,
                 as_generator(seed))
 
