@@ -49,5 +49,6 @@ def configure(version: str) -> Path | None:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError:
         return None
-    numba.config.CACHE_DIR = str(folder)
+    # numba.config sets its options at import time from the environment, unseen by mypy
+    numba.config.CACHE_DIR = str(folder)  # type: ignore[attr-defined]
     return folder

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
@@ -35,14 +36,16 @@ def _algorithm_tasks() -> list[tuple[str, Callable[[], object]]]:
         spec = get_algorithm(name)
         pop = max(spec.min_pop_size, 10)
         if spec.multiobjective:
-            tasks.append((name, lambda n=name, p=pop: pareto_ik(
-                "paper7dof", [0.5, -0.25, 0.75, 0, 0, 0], method=n, seed=0, pop_size=p,
-                max_iter=2)))
+            tasks.append((name, partial(
+                pareto_ik, "paper7dof", [0.5, -0.25, 0.75, 0, 0, 0], method=name, seed=0,
+                pop_size=pop, max_iter=2)))
         else:
-            tasks.append((name, lambda n=name, p=pop: (
-                minimize(sphere, n, seed=0, pop_size=p, max_iter=2),
-                solve_ik("paper7dof", [0.5, -0.75, 0.75], method=n, seed=0, pop_size=p,
-                         max_iter=2, max_failures=1))))
+            def task(n: str = name, p: int = pop) -> object:
+                return (minimize(sphere, n, seed=0, pop_size=p, max_iter=2),
+                        solve_ik("paper7dof", [0.5, -0.75, 0.75], method=n, seed=0, pop_size=p,
+                                 max_iter=2, max_failures=1))
+
+            tasks.append((name, task))
     tasks.append(("MOEOSMA-LM front polish", lambda: pareto_ik(
         "paper7dof", [0.5, -0.25, 0.75, 0, 0, 0], seed=0, pop_size=10, max_iter=2)))
     return tasks

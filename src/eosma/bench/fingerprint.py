@@ -15,7 +15,7 @@ import hashlib
 import json
 import os
 import platform
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from pathlib import Path
 
@@ -119,7 +119,8 @@ def portable_env() -> dict[str, str]:
     try:
         from numpy._core._multiarray_umath import __cpu_dispatch__
     except ImportError:  # pragma: no cover - NumPy < 2
-        from numpy.core._multiarray_umath import __cpu_dispatch__
+        # the same module under its NumPy 1 name
+        from numpy.core._multiarray_umath import __cpu_dispatch__  # type: ignore[no-redef]
     if __cpu_dispatch__:
         env["NPY_DISABLE_CPU_FEATURES"] = " ".join(__cpu_dispatch__)
     tunables = [t for t in os.environ.get("GLIBC_TUNABLES", "").split(":") if t]
@@ -171,7 +172,7 @@ def check_targets(store, fingerprint: Mapping[str, str] | None, allow_mixed: boo
             "stored targets (the report then flags the mix)")
 
 
-def check_workers(reported: list[Mapping[str, str]], fingerprint: Mapping[str, str],
+def check_workers(reported: Sequence[Mapping[str, str]], fingerprint: Mapping[str, str],
                   allow_mixed: bool) -> tuple[dict[str, str], list[str]]:
     """Compare the CPU targets the workers reported with the run's fingerprint. Returns the
     fingerprint of the rows they will make (with the workers' targets, ``a | b`` where
@@ -198,7 +199,7 @@ def check_workers(reported: list[Mapping[str, str]], fingerprint: Mapping[str, s
     return {**fingerprint, **seen}, found
 
 
-def report_lines(sessions: list[Mapping]) -> list[str]:
+def report_lines(sessions: Sequence[Mapping]) -> list[str]:
     """Markdown lines on the sessions' fingerprints, flagging a store that mixes them."""
     by: dict[str, list[int]] = {}
     prints: dict[str, Mapping] = {}
@@ -219,5 +220,5 @@ def report_lines(sessions: list[Mapping]) -> list[str]:
     return lines
 
 
-def is_mixed(sessions: list[Mapping]) -> bool:
+def is_mixed(sessions: Sequence[Mapping]) -> bool:
     return len({json.dumps(s.get("fingerprint"), sort_keys=True) for s in sessions}) > 1

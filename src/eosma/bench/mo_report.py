@@ -82,11 +82,11 @@ def _paper_context(spec: ExperimentSpec) -> tuple[str | None, str | None, dict, 
             f"({_point(PAPER_POSES[pose][1])}); ten algorithms, so its "
             "Friedman ranks and places are among those ten).")
     ours = (spec.robot, spec.pop_size, spec.max_iter, spec.archive_size, spec.runs,
-            spec.metric, tuple(spec.ref))
+            spec.metric, tuple(spec.hv_ref))
     if ours != (robot, pop, iters, archive, runs, metric, tuple(PAPER_POSES[pose][1])):
         note += (f" **This spec differs** ({spec.runs} runs, N = {spec.pop_size}, "
                  f"{spec.max_iter} iterations, archive {spec.archive_size}, metric "
-                 f"{spec.metric}, ref ({_point(spec.ref)})): the columns "
+                 f"{spec.metric}, ref ({_point(spec.hv_ref)})): the columns "
                  "are not like for like.")
     labels = {a.label for a in spec.algorithms}
     if labels != set(MO_ALGORITHMS):
@@ -189,7 +189,7 @@ def _figures(out: Path, spec: ExperimentSpec, by: dict[str, list[dict]],
                           alpha=0.3)
     figures.hv_boxplot({lab: [r["hypervolume"] for r in by[lab]] for lab in labels},
                        out / FIGURES["hv"], f"Hypervolume over runs, {where}",
-                       box=box_hypervolume(spec.ref))
+                       box=box_hypervolume(spec.hv_ref))
     made = [FIGURES["fronts"], FIGURES["fronts_all"], FIGURES["hv"]]
     p_values = {s.algorithm: s.wilcoxon_p for s in table if s.wilcoxon_p is not None}
     if p_values:
@@ -215,7 +215,7 @@ def _markdown(spec: ExperimentSpec, target: np.ndarray, n_rows: int, n_expected:
               table: list[HVStats], fr: Friedman, reference: str, sessions: list[dict],
               made: list[str], medians: dict[str, int], igd_info: tuple) -> str:
     pose, caption, paper, paper_note = _paper_context(spec)
-    box = box_hypervolume(spec.ref)
+    box = box_hypervolume(spec.hv_ref)
     where = f"{spec.name} ({pose or 'bi-objective'})"
     md = [f"# Experiment `{spec.name}` (bi-objective)", "",
           f"Robot {spec.robot}, `pareto_ik` on one pose, {_target_text(spec, target, pose)}; "
@@ -224,7 +224,7 @@ def _markdown(spec: ExperimentSpec, target: np.ndarray, n_rows: int, n_expected:
           f"{plural(len(spec.algorithms), 'algorithm')}, "
           f"{plural(spec.runs, 'independent run')} each, "
           f"N = {spec.pop_size}, {spec.max_iter} iterations, archive {spec.archive_size}; HV "
-          f"reference point ({_point(spec.ref)}); seed {spec.seed} (each "
+          f"reference point ({_point(spec.hv_ref)}); seed {spec.seed} (each "
           "run's int seed is the first 64-bit word of its (algorithm, run) seed sequence).", "",
           f"Tasks stored: {n_rows} of {n_expected}"
           + (" (complete)." if n_rows == n_expected else " (**incomplete**: rerun `eosma bench "
@@ -272,7 +272,7 @@ def build_mo_report(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: 
     returns the paths by kind."""
     reference = reference or "MOEOSMA"
     labels = [a.label for a in spec.algorithms]
-    table, fr = compare_hv(rows, labels, spec.ref, reference)
+    table, fr = compare_hv(rows, labels, spec.hv_ref, reference)
     pose, caption, paper, _ = _paper_context(spec)
     by = {s.algorithm: [r for r in rows if r["algorithm"] == s.algorithm] for s in table}
     front, kind = reference_front([r["F"] for r in rows]) if rows else (np.zeros((1, 2)), "")
@@ -288,12 +288,12 @@ def build_mo_report(out: Path, spec: ExperimentSpec, targets: np.ndarray, rows: 
     paths["markdown"].write_text(
         _markdown(spec, targets[0], len(rows), n_expected, table, fr, reference, sessions,
                   made, medians, (igd_stats, kind, len(front))) + "\n", encoding="utf-8")
-    _write_results_csv(paths["csv"], rows, spec.ref)
+    _write_results_csv(paths["csv"], rows, spec.hv_ref)
     _write_fronts_csv(paths["fronts_csv"], rows)
     data: dict[str, Any] = {
         "spec": spec.to_dict(), "target": targets[0].tolist(), "paper_pose": pose,
         "tasks_stored": len(rows), "tasks_expected": n_expected, "reference": reference,
-        "ref": list(spec.ref), "box_hypervolume": box_hypervolume(spec.ref),
+        "ref": list(spec.hv_ref), "box_hypervolume": box_hypervolume(spec.hv_ref),
         "box_decimals": BOX_DECIMALS, "paper_table": caption,
         "algorithms": {s.algorithm: {**s.as_dict(), **igd_stats[s.algorithm],
                                      "median_hv_run": medians[s.algorithm],

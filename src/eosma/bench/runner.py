@@ -74,12 +74,11 @@ class RunSummary:
 
 
 def settings_of(spec: ExperimentSpec) -> SolveSettings:
-    return SolveSettings(robot=spec.robot, mode=spec.mode, pop_size=spec.pop_size,
-                         max_iter=spec.max_iter, max_failures=spec.max_failures,
+    return SolveSettings(robot=spec.robot, mode=spec.mode, pop_size=spec.population,
+                         max_iter=spec.iterations, max_failures=spec.max_failures,
                          success_threshold=spec.success_threshold, metric=spec.metric,
                          seed=spec.seed, archive_size=spec.archive_size,
-                         ref=None if spec.ref is None else tuple(spec.ref),
-                         budget=spec.budget, urdf=spec.urdf)
+                         ref=spec.ref, budget=spec.budget, urdf=spec.urdf)
 
 
 def all_tasks(spec: ExperimentSpec, targets: np.ndarray) -> list[Task]:

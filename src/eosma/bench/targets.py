@@ -130,4 +130,5 @@ def make_targets(spec: ExperimentSpec) -> np.ndarray:
     if spec.targets.file is not None:
         return load_targets(spec.targets.file, spec.mode, spec.targets.count)
     seed = spec.seed if spec.targets.seed is None else spec.targets.seed
+    assert spec.targets.count is not None  # TargetSpec needs a count or a file
     return random_targets(spec.chain(), spec.mode, spec.targets.count, seed)

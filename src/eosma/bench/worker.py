@@ -76,6 +76,7 @@ def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
     if settings.mode == MULTIOBJECTIVE:
         from eosma.ik.pareto import pareto_ik
 
+        assert settings.archive_size is not None  # bi-objective settings carry one
         for method in methods:
             pareto_ik(chain, pose, method=method, metric=settings.metric, seed=0,
                       ref=settings.ref, pop_size=settings.pop_size, max_iter=1,
@@ -171,12 +172,14 @@ def run_pareto_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
     from eosma.ik.pareto import pareto_ik
 
     seed = int_seed(task_seed(settings.seed, task.label, task.target_index, task.run))
+    assert settings.archive_size is not None  # bi-objective settings carry one
     t0 = time.perf_counter()
     res = pareto_ik(settings.chain(), task.target, method=task.method,
                     metric=settings.metric, seed=seed, ref=settings.ref,
                     pop_size=settings.pop_size, max_iter=settings.max_iter,
                     archive_size=settings.archive_size, **dict(task.params))
     task_time = time.perf_counter() - t0
+    assert res.hypervolume is not None  # bi-objective settings carry the reference point
     return {
         "algorithm": task.label, "target": task.target_index, "run": task.run,
         "method": res.method,

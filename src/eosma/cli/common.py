@@ -5,9 +5,9 @@ unit-mistake checks, one result printed, and figures saved."""
 from __future__ import annotations
 
 import argparse
-from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from eosma.cli.io import InputError, distances, input_file, json_numbers, json_text, read_json
 from eosma.kinematics.orientation import EQ26_BOUND
@@ -31,7 +31,7 @@ def from_rad(values: np.ndarray, unit: str) -> np.ndarray:
     return np.rad2deg(values) if unit == "deg" else values
 
 
-def finite(values: Sequence[float], what: str) -> np.ndarray:
+def finite(values: ArrayLike, what: str) -> np.ndarray:
     arr = np.asarray(values, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise InputError(f"{what} contains NaN or inf")

@@ -178,9 +178,10 @@ def json_numbers(value: Any, max_depth: int = 2) -> np.ndarray | None:
     if max_depth < 2 or not all(isinstance(v, list) for v in value):
         return None
     rows = [json_numbers(v, max_depth - 1) for v in value]
-    if any(r is None for r in rows) or len({r.shape for r in rows}) > 1:
+    arrays = [r for r in rows if r is not None]
+    if len(arrays) < len(rows) or len({r.shape for r in arrays}) > 1:
         return None
-    return np.array(rows, dtype=float)
+    return np.array(arrays, dtype=float)
 
 
 # ----------------------------------------------------------------- outputs

@@ -190,7 +190,8 @@ def cmd_path(args: argparse.Namespace) -> int:
         print(f"q0 from solving pose 0 ({first.found_from or 'not reached'}): "
               + "  ".join(f"{v:.4f}" for v in from_rad(first.q, unit)))
     if np.isfinite(res.steps).any():
-        print(f"max joint step {float(from_rad(res.max_step, unit)):.4g}{step_unit} (pose "
+        max_step = float(from_rad(np.asarray(res.max_step), unit))
+        print(f"max joint step {max_step:.4g}{step_unit} (pose "
               f"{int(np.nanargmax(res.steps))})")
     for gap in res.discontinuities[:LISTED]:
         print(f"  pose {gap.index}: {gap.reason}")

@@ -80,7 +80,7 @@ def _read_json_rows(path: str, what: str) -> np.ndarray:
     if not isinstance(data, list):
         raise InputError(f"{what} {path} must hold a list of rows, each {ROW_WIDTHS} or a "
                          "4×4 nested list")
-    rows = []
+    rows: list[np.ndarray] = []
     for i, row in enumerate(data):
         arr = json_numbers(row)  # null reads as NaN: that row fails alone
         if arr is not None and arr.shape == (16,):

@@ -119,10 +119,10 @@ _NULL_GAIN = Param(NULL_GAIN, 0, 1)
 
 
 def _check(tol, max_failures, null_gain) -> tuple[float, int, float]:
-    return (_TOL.check(TOL if tol is None else tol, "tol"),
-            _MAX_FAILURES.check(MAX_FAILURES if max_failures is None else max_failures,
-                                "max_failures"),
-            _NULL_GAIN.check(null_gain, "null_gain"))
+    return (float(_TOL.check(TOL if tol is None else tol, "tol")),
+            int(_MAX_FAILURES.check(MAX_FAILURES if max_failures is None else max_failures,
+                                    "max_failures")),
+            float(_NULL_GAIN.check(null_gain, "null_gain")))
 
 
 def _mode(mode: str | None, has_rotation: bool) -> bool:

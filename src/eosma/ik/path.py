@@ -17,7 +17,7 @@ def straight_line(start, end, steps: int) -> np.ndarray:
             <= 10**7:
         raise ValueError(f"steps must be an integer in [2, 10000000], got {steps!r}")
     a, b = as_target(start), as_target(end)
-    if not (a.has_orientation and b.has_orientation):
+    if a.rotation is None or b.rotation is None:  # not has_orientation
         raise ValueError("a straight-line path needs two full poses (4×4 matrices or 6 numbers)")
     s = np.linspace(0.0, 1.0, int(steps))
     out = np.zeros((int(steps), 4, 4))

@@ -133,8 +133,8 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
             reasons[i] = None if problem is None else f"the target matrix: {problem}"
     else:
         finite = np.isfinite(arr).all(axis=1)
-        for i in np.flatnonzero(~finite):
-            reasons[i] = "the target contains NaN or inf"
+        for k in np.flatnonzero(~finite):
+            reasons[k] = "the target contains NaN or inf"
     bad = [i for i, r in enumerate(reasons) if r is not None]
     rows[bad] = np.nan
     return rows, has_rotation, reasons
