@@ -87,7 +87,7 @@ T = TypeVar("T")
 
 
 def _filled(value: T | None, name: str) -> T:
-    if value is None:  # archive_size and ref on a single-objective spec
+    if value is None:  # ref on a single-objective spec
         raise SpecError(f"{name} is not set in this spec")
     return value
 
@@ -221,11 +221,6 @@ class ExperimentSpec:
     def iterations(self) -> int:
         """``max_iter``, the mode's default filled in."""
         return _filled(self.max_iter, "max_iter")
-
-    @property
-    def archive_capacity(self) -> int:
-        """``archive_size`` of a bi-objective spec (the default filled in)."""
-        return _filled(self.archive_size, "archive_size")
 
     @property
     def hv_ref(self) -> tuple[float, float]:
