@@ -169,6 +169,17 @@ def test_ask_tell_budget_target_and_clipping():
     assert stopped.history.tolist() == full.history[:stopped.nit].tolist()
 
 
+def test_ask_tell_in_an_equal_evaluations_study():
+    """budget = "nfev" plans an ask/tell algorithm's iterations as a kernel's: its budget per
+    iteration is pop_size (7 points per ask here)."""
+    from eosma.ik.paper_rule import equal_nfev_iterations
+
+    register_algorithm(ask_tell_spec())
+    spec = get_algorithm("gauss-at")
+    assert spec.budget(7, 10, spec.params) == 70
+    assert equal_nfev_iterations("GAUSS-AT", "position", 7, 100) == 15  # ⌈100 / 7⌉
+
+
 def test_ask_tell_refuses_bad_optimizers():
     class NoTell:
         def ask(self):
