@@ -17,9 +17,26 @@ from eosma.ik import (  # noqa: E402
 )
 from eosma.kinematics import Chain, Pose, get_robot, robot_names  # noqa: E402
 from eosma.objectives import Problem  # noqa: E402
-from eosma.optim import algorithm_names, minimize, register_algorithm  # noqa: E402
+from eosma.optim import (  # noqa: E402
+    MOResult,
+    OptimizeResult,
+    algorithm_names,
+    minimize,
+    minimize_multi,
+    register_algorithm,
+)
 
-__all__ = ["Chain", "IKBatchResult", "IKResult", "PathResult", "Pose", "Problem",
-           "algorithm_names",
-           "get_robot", "minimize", "register_algorithm", "robot_names", "solve_ik",
-           "solve_ik_batch", "solve_path", "straight_line"]
+__all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
+           "Pose", "Problem", "algorithm_names", "get_robot", "minimize", "minimize_multi",
+           "pareto_ik", "register_algorithm", "robot_names", "solve_ik", "solve_ik_batch",
+           "solve_path", "straight_line"]
+
+
+def __getattr__(name: str):
+    """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, so that
+    ``import eosma`` stays light."""
+    if name == "pareto_ik":
+        from eosma.ik.pareto import pareto_ik
+
+        return pareto_ik
+    raise AttributeError(f"module 'eosma' has no attribute {name!r}")

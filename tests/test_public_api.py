@@ -1,0 +1,24 @@
+"""The names users call are exported from ``eosma`` (and ``eosma.optim``), and the heavier ones
+load only when first used."""
+
+import subprocess
+import sys
+
+import eosma
+import eosma.optim
+
+
+def test_every_exported_name_resolves():
+    for name in eosma.__all__:
+        assert getattr(eosma, name) is not None, name
+    for name in eosma.optim.__all__:
+        assert getattr(eosma.optim, name) is not None, name
+    assert {"minimize_multi", "MOResult", "pareto_ik", "register_algorithm"} <= set(eosma.__all__)
+
+
+def test_pareto_ik_loads_on_first_use():
+    code = ("import sys, eosma; before = 'eosma.ik.pareto' in sys.modules; f = eosma.pareto_ik; "
+            "print(before, 'eosma.ik.pareto' in sys.modules, f.__module__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False", "True", "eosma.ik.pareto"]
