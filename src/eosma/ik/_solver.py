@@ -168,7 +168,11 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
         for j in range(n):
             q[j] = min(max(q[j], lb[j]), ub[j])
         steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL else budget[B_STEPS]
-        pos, ang, it = converge(frames, jtypes, q, lb, ub, targets, use_rot, tol, steps)
+        aim = np.int64(-1)  # the nearest rotation at every step, or, for every second random
+        r = a - n_seeds - local_budget[B_LOCAL]  # start of several rotations, one in turn
+        if kind == FROM_RANDOM and targets.shape[0] > 1 and r % 2 == 1:
+            aim = np.int64((r // 2) % targets.shape[0])
+        pos, ang, it = converge(frames, jtypes, q, lb, ub, targets, aim, use_rot, tol, steps)
         nfev += it + 1
         if pos + ang < best:
             best = pos + ang

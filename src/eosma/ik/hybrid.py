@@ -5,7 +5,8 @@ Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, 
 ``LOCAL_STARTS`` starts in boxes of 0.05·2^k rad around them (only when one is given), the
 robot's named configurations, ``RANDOM_STARTS`` uniform random starts, and the rest of the
 ``max_failures`` fallbacks as short EOSMA runs (N = 20, 30 iterations, scenario 2 operators)
-whose best point starts a refinement of ``LONG_LM_STEPS``. Every other attempt is at most
+whose best point starts a refinement of ``LONG_LM_STEPS`` (for a target of several rotations,
+every second random start aims at one of them in turn; see below). Every other attempt is at most
 ``LM_STEPS`` damped least-squares steps; the first that reaches ``tol`` (1e-9 m and 1e-9 rad)
 ends the search, and with ``q_ref`` the answer then walks in the null space towards ``q_ref``.
 
@@ -27,6 +28,14 @@ tail short. On the two Panda poses that 50 random starts missed in a batch of 10
 start with 300 LM steps converged in 69 % and 34 % of 100 tries, against 44 % and 13 % for a
 random start with 300 steps (1.7 % and 0.7 % with 30): so EOSMA, with the long refinement, is
 the last resort for such poses (near the limits, or out of reach).
+
+A six-number pose (position and Eq. 26 angles) counts four rotations. On the 0.1 % of
+paper7dof poses that 78 starts missed, only one of the four was reachable: LM aimed at it
+alone converged within 1–15 random starts, while LM aimed at the nearest rotation at every
+step kept locking onto unreachable ones. So every second random start aims at one rotation in
+turn, and such a target gets :data:`MAX_FAILURES_SET` starts by default. Over 30,000 paper7dof
+triples (three seeds of the same 10,000), failures fell from 27 (nearest rule, 78 starts) to
+20 (alternating aims) and to 0 (with 128 starts).
 """
 
 from __future__ import annotations
@@ -51,6 +60,10 @@ LOCAL_STARTS = 8  # with x0 or q_ref: starts in boxes of 0.05·2^k rad around it
 RANDOM_STARTS = 50
 GLOBAL_STARTS = 20
 MAX_FAILURES = LOCAL_STARTS + RANDOM_STARTS + GLOBAL_STARTS
+# A target of several rotations (an Eq. 26 triple names four; often one of them is reachable)
+# gets 50 more EOSMA starts: with 78 starts 6–8 of 10,000 paper7dof triples failed, with 128
+# none of 30,000 (issue 11).
+MAX_FAILURES_SET = MAX_FAILURES + 50
 LM_STEPS = 30  # per start
 LONG_LM_STEPS = 300  # after an EOSMA start
 GLOBAL_POP, GLOBAL_ITERS = 20, 30
@@ -118,11 +131,19 @@ _MAX_FAILURES = Param(MAX_FAILURES, 1, 10**6, integer=True)
 _NULL_GAIN = Param(NULL_GAIN, 0, 1)
 
 
-def _check(tol, max_failures, null_gain) -> tuple[float, int, float]:
+def _check(tol, max_failures, null_gain) -> tuple[float, int | None, float]:
     return (float(_TOL.check(TOL if tol is None else tol, "tol")),
-            int(_MAX_FAILURES.check(MAX_FAILURES if max_failures is None else max_failures,
-                                    "max_failures")),
+            None if max_failures is None else int(_MAX_FAILURES.check(max_failures,
+                                                                      "max_failures")),
             float(_NULL_GAIN.check(null_gain, "null_gain")))
+
+
+def _failures(max_failures: int | None, rows: np.ndarray, use_rot: bool) -> int:
+    """``max_failures``, or the default for these (M, K, 3, 4) rows: more starts when a
+    target counts K > 1 rotations (:data:`MAX_FAILURES_SET`)."""
+    if max_failures is not None:
+        return max_failures
+    return MAX_FAILURES_SET if use_rot and rows.shape[1] > 1 else MAX_FAILURES
 
 
 def _mode(mode: str | None, has_rotation: bool) -> bool:
@@ -254,6 +275,7 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     rows, has_rotation = _pose_row(target)
     use_rot = _mode(mode, has_rotation)
+    max_failures = _failures(max_failures, rows, use_rot)
     X0 = joint_rows(chain, x0, "x0")
     Q_ref = joint_rows(chain, q_ref, "q_ref")
     root, seed_value = root_words(seed)
@@ -296,6 +318,7 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     rows, has_rotation, bad = as_pose_rows(targets)
     use_rot = _mode(mode, has_rotation)
+    max_failures = _failures(max_failures, rows, use_rot)
     m = rows.shape[0]
     X0 = joint_rows(chain, x0, "x0", m)
     Q_ref = joint_rows(chain, q_ref, "q_ref", m)
@@ -346,6 +369,7 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
         raise ValueError(f"max_step must be a positive number of radians, got {max_step!r}")
     rows, has_rotation, bad = as_pose_rows(poses)
     use_rot = _mode(mode, has_rotation)
+    max_failures = _failures(max_failures, rows, use_rot)
     start = joint_rows(chain, q0, "q0")[0]
     root, seed_value = root_words(seed)
     k = rows.shape[0]

@@ -77,9 +77,11 @@ def nearest(T, targets, use_rot):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def residual_set(T, targets, use_rot, e):
-    """:func:`residual` to the nearest of the target rotations (all share one position)."""
-    return residual(T, targets[nearest(T, targets, use_rot)], use_rot, e)
+def residual_set(T, targets, aim, use_rot, e):
+    """:func:`residual` to the nearest of the target rotations (all share one position), or
+    to rotation ``aim`` when it is ≥ 0."""
+    k = nearest(T, targets, use_rot) if aim < 0 else aim
+    return residual(T, targets[k], use_rot, e)
 
 
 @njit(cache=True, error_model="numpy")
@@ -126,10 +128,10 @@ def _damped_step(J, e, m, n, lam2, free, A, y, dq):
 
 
 @njit(cache=True, error_model="numpy")
-def converge(frames, jtypes, q, lb, ub, targets, use_rot, tol, max_iter):
+def converge(frames, jtypes, q, lb, ub, targets, aim, use_rot, tol, max_iter):
     """Projected Levenberg–Marquardt from q (changed in place, kept inside [lb, ub]) towards
     ``targets`` (K, 3, 4): one pose, or one position with K rotations of which the nearest
-    counts (:func:`residual_set`).
+    counts (:func:`residual_set`; ``aim`` ≥ 0: that rotation only).
 
     Each step solves (J·Jᵀ + λ²I)·y = e and tries q + Jᵀ·y clipped to the box; a joint at a
     limit that the step pushes outwards is frozen for that step (its Jacobian column left
@@ -151,7 +153,7 @@ def converge(frames, jtypes, q, lb, ub, targets, use_rot, tol, max_iter):
     y = np.empty(6)
     free = np.ones(n, dtype=np.bool_)
     fk_jacobian(frames, jtypes, q, T, J)
-    pos, ang = residual_set(T, targets, use_rot, e)
+    pos, ang = residual_set(T, targets, aim, use_rot, e)
     cost = 0.0
     for k in range(m):
         cost += e[k] * e[k]
@@ -173,7 +175,7 @@ def converge(frames, jtypes, q, lb, ub, targets, use_rot, tol, max_iter):
         for j in range(n):
             q_new[j] = min(max(q[j] + dq[j], lb[j]), ub[j])
         fk_jacobian(frames, jtypes, q_new, T_new, J_new)
-        pos_new, ang_new = residual_set(T_new, targets, use_rot, e_new)
+        pos_new, ang_new = residual_set(T_new, targets, aim, use_rot, e_new)
         cost_new = 0.0
         for k in range(m):
             cost_new += e_new[k] * e_new[k]
@@ -213,7 +215,7 @@ def closest(frames, jtypes, q, lb, ub, targets, use_rot, tol, q_ref, gain0, max_
     free = np.ones(n, dtype=np.bool_)
     e = np.zeros(6)
     fk_jacobian(frames, jtypes, q, T, J)
-    pos, ang = residual_set(T, targets, use_rot, e)
+    pos, ang = residual_set(T, targets, np.int64(-1), use_rot, e)
     dist = distance(q, q_ref)
     gain = gain0
     steps = 0
@@ -230,8 +232,8 @@ def closest(frames, jtypes, q, lb, ub, targets, use_rot, tol, q_ref, gain0, max_
             break
         for j in range(n):
             trial[j] = min(max(q[j] + g[j] - corr[j], lb[j]), ub[j])
-        p2, a2, k2 = converge(frames, jtypes, trial, lb, ub, targets, use_rot, tol,
-                              np.int64(20))
+        p2, a2, k2 = converge(frames, jtypes, trial, lb, ub, targets, np.int64(-1), use_rot,
+                              tol, np.int64(20))
         steps += k2
         d2 = distance(trial, q_ref)
         if p2 <= tol and a2 <= tol and d2 < dist - 1e-12:
