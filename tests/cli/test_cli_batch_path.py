@@ -205,20 +205,35 @@ def line_ends(panda):
     return start, end
 
 
+def ready_line(panda, start, end, steps):
+    """The line the path must follow: the Eq. 26 triples name four rotations each, and the
+    path keeps the one the ready pose has (flange down), not Rx·Ry·Rz of the angles."""
+    R = panda.fk(panda.named_configurations["ready"])[:3, :3]
+    ends = []
+    for row in (start, end):
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = R, row[:3]
+        ends.append(T)
+    assert not np.allclose(straight_line(start, end, 2)[0, :3, :3], R)  # candidate 0 differs
+    return straight_line(ends[0], ends[1], steps)
+
+
 @pytest.mark.slow
 def test_path_straight_line(capsys, tmp_path, panda):
     start, end = line_ends(panda)
     out = tmp_path / "path-out"
-    code, stdout, _ = run(capsys, "path", "--robot", "panda", "--start", *start, "--end", *end,
-                          "--steps", 50, "--out", out, "--seed", 1)
+    code, stdout, err = run(capsys, "path", "--robot", "panda", "--start", *start, "--end",
+                            *end, "--steps", 50, "--out", out, "--seed", 1)
     assert code == 0 and "50 of 50" in stdout and "0 discontinuities" in stdout
+    assert "Eq. 26 angles name up to four rotations" in err
     rows = read_csv(out / "path.csv")
     assert len(rows) == 50
     assert list(rows[0])[:5] == ["index", "success", "position_error_m", "rotation_error_rad",
                                  "step_rad"]
     assert all(r["success"] == "true" for r in rows)
     assert max(float(r["step_rad"]) for r in rows[1:]) < 0.1
-    assert_reaches(panda, np.array([q_of(r, 7) for r in rows]), straight_line(start, end, 50))
+    assert_reaches(panda, np.array([q_of(r, 7) for r in rows]),
+                   ready_line(panda, start, end, 50))
     assert (out / "path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -235,7 +250,7 @@ def test_path_json_svg_deg_and_max_step(capsys, tmp_path, panda):
     assert all("max_step" in d["reason"] for d in data["discontinuities"])
     assert (out / "path.svg").read_text().lstrip().startswith("<?xml")
     q = np.deg2rad([q_of(r, 7) for r in read_csv(out / "path.csv")])
-    assert_reaches(panda, q, straight_line(start, end, 20))
+    assert_reaches(panda, q, ready_line(panda, start, end, 20))
 
 
 def test_path_from_q0_and_poses_file(capsys, tmp_path, panda):
@@ -283,3 +298,15 @@ def test_help_texts_show_examples(capsys):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         assert example in capsys.readouterr().out
+
+
+def test_path_of_triples_from_q0_keeps_q0s_rotation(capsys, tmp_path, panda):
+    """With --q0 the start's rotation is the one of the triple's four that q0 is nearest to."""
+    start, end = line_ends(panda)
+    q0 = panda.named_configurations["ready"]
+    out = tmp_path / "q0-path"
+    code, _, err = run(capsys, "path", "--robot", "panda", "--start", *start, "--end", *end,
+                       "--steps", 10, "--q0", *np.round(q0, 12), "--out", out, "--seed", 3)
+    assert code == 0 and "the one --q0 is nearest to" in err
+    q = np.array([q_of(r, 7) for r in read_csv(out / "path.csv")])
+    assert_reaches(panda, q, ready_line(panda, start, end, 10))

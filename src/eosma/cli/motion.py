@@ -76,7 +76,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0 if res.success else 1
 
 
-def _path_poses(args: argparse.Namespace, chain) -> np.ndarray:
+def _path_poses(args: argparse.Namespace, chain, q0: np.ndarray | None) -> np.ndarray:
     """The poses of ``eosma path`` in m and rad: a straight line --start → --end in --steps
     poses, or the rows of --poses-file."""
     from eosma.ik import straight_line
@@ -94,7 +94,45 @@ def _path_poses(args: argparse.Namespace, chain) -> np.ndarray:
     steps = PATH_STEPS if args.steps is None else args.steps
     ends = [scale_rows(finite(values, name)[None, :], args, chain, name)[0]
             for name, values in (("--start", args.start), ("--end", args.end))]
+    if ends[0].size == 6 or ends[1].size == 6:
+        ends = _resolve_triples(args, chain, ends, q0)
     return straight_line(ends[0], ends[1], steps)
+
+
+def _resolve_triples(args: argparse.Namespace, chain, ends: list[np.ndarray],
+                     q0: np.ndarray | None) -> list[np.ndarray]:
+    """Ends given as Eq. 26 triples (each names up to four rotations) as 4×4 poses: the start
+    takes the rotation --q0 is nearest to (else the one a solve reaches), the end the one a
+    solve reaches from the start's joints, so the line runs between rotations the arm has."""
+    from eosma.ik import solve_ik
+    from eosma.kinematics.orientation import eq26_rotations
+
+    def matrix(row: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = rotation, row[:3]
+        return T
+
+    start, end = ends
+    q_start = q0
+    if start.size == 6:
+        if q0 is not None:
+            R0 = chain.fk(q0)[:3, :3]
+            rotations = eq26_rotations(start[3:])
+            k = int(np.argmax([np.trace(R.T @ R0) for R in rotations]))
+            start = matrix(start, rotations[k])
+        else:
+            first = solve_ik(chain, start, seed=args.seed)
+            assert first.reached_rotation is not None  # a triple carries rotations
+            q_start = first.q
+            start = matrix(start, first.reached_rotation)
+    if end.size == 6:
+        last = solve_ik(chain, end, seed=args.seed, x0=q_start)
+        assert last.reached_rotation is not None
+        end = matrix(end, last.reached_rotation)
+    note("Eq. 26 angles name up to four rotations; the line runs from the one "
+         + ("--q0 is nearest to" if q0 is not None else "the start's solve reached")
+         + " to the one reached from there")
+    return [start, end]
 
 
 def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
@@ -145,8 +183,8 @@ def cmd_path(args: argparse.Namespace) -> int:
     require("matplotlib", "path (its figure)")
     out = check_out_dir(args.out, "--out")
     chain = chain_of(args)
-    poses = _path_poses(args, chain)
     q0 = _path_q0(args, chain)
+    poses = _path_poses(args, chain, q0)
     max_step = None if args.max_step is None else float(to_rad(args.max_step,
                                                                  args.angle_unit))
     seed, first = args.seed, None
