@@ -27,7 +27,7 @@ from eosma.ik.pareto import PAPER_POSES
 from eosma.optim.indicators import hypervolume, igd
 from eosma.optim.pareto import nondominated_mask
 from eosma.optim.registry import importable_algorithms
-from tests.support.helpers import table_rows
+from tests.support.helpers import interrupt_then_resume, table_rows
 
 AVAILABLE, SKIPPED = importable_algorithms(multiobjective=True)
 # MOEOSMA, a label variant of it, eosma's hybrid, and NSGA-II when its module imports
@@ -183,19 +183,7 @@ def test_run_stores_every_task_once(spec, bench_dir):
 @pytest.mark.slow
 @pytest.mark.parametrize("error", [KeyboardInterrupt, RuntimeError])
 def test_interrupted_run_resumes_to_the_same_store(spec, bench_dir, tmp_path, error):
-    def stop_after_three(n_stored: int) -> None:
-        if n_stored >= 3:
-            raise error("injected")
-
-    with pytest.raises(error):
-        run_experiment(spec, tmp_path, workers=1, on_batch=stop_after_three)
-    with Store.open(tmp_path) as store:
-        kept = store.count()
-        assert [s["status"] for s in store.sessions()] == [
-            "interrupted" if error is KeyboardInterrupt else "failed"]
-    assert 3 <= kept < N_TASKS
-    summary = run_experiment(spec, tmp_path, workers=2)
-    assert (summary.done_before, summary.done_now) == (kept, N_TASKS - kept)
+    interrupt_then_resume(spec, tmp_path, error, N_TASKS)
     assert content(tmp_path) == content(bench_dir)
 
 

@@ -22,7 +22,7 @@ from eosma.bench.spec import ExperimentSpec
 from eosma.bench.store import FILENAME, Store
 from eosma.bench.targets import make_targets
 from eosma.bench.worker import run_task
-from tests.support.helpers import stored_content
+from tests.support.helpers import interrupt_then_resume, stored_content
 
 SMALL = {
     "name": "small", "mode": "pose", "seed": 11, "runs": 2, "pop_size": 12, "max_iter": 40,
@@ -94,19 +94,7 @@ def test_results_do_not_depend_on_the_other_algorithms(spec, reference, tmp_path
 
 @pytest.mark.parametrize("error", [KeyboardInterrupt, RuntimeError])
 def test_interrupted_run_resumes_to_the_same_store(spec, reference, tmp_path, error):
-    def stop_after_three(n_stored: int) -> None:
-        if n_stored >= 3:
-            raise error("injected")
-
-    with pytest.raises(error):
-        run_experiment(spec, tmp_path, workers=1, on_batch=stop_after_three)
-    with Store.open(tmp_path) as store:
-        kept = store.count()
-        status = "interrupted" if error is KeyboardInterrupt else "failed"
-        assert [s["status"] for s in store.sessions()] == [status]
-    assert 3 <= kept < N_TASKS
-    summary = run_experiment(spec, tmp_path, workers=2)
-    assert (summary.done_before, summary.done_now) == (kept, N_TASKS - kept)
+    interrupt_then_resume(spec, tmp_path, error, N_TASKS)
     assert stored_content(tmp_path) == reference[2]
 
 

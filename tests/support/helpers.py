@@ -56,3 +56,28 @@ def stored_content(out) -> list[dict]:
             del r[key]
         r["history"] = r["history"].tobytes()
     return rows
+
+
+def interrupt_then_resume(spec, out, error, n_tasks: int) -> int:
+    """Run ``spec`` into ``out`` until ``error`` is raised after three stored tasks, check what
+    the store kept (its session marked interrupted or failed), then resume on two workers and
+    check that exactly the rest ran; the number of tasks kept before the resume."""
+    import pytest
+
+    from eosma.bench.runner import run_experiment
+    from eosma.bench.store import Store
+
+    def stop_after_three(n_stored: int) -> None:
+        if n_stored >= 3:
+            raise error("injected")
+
+    with pytest.raises(error):
+        run_experiment(spec, out, workers=1, on_batch=stop_after_three)
+    with Store.open(out) as store:
+        kept = store.count()
+        status = "interrupted" if error is KeyboardInterrupt else "failed"
+        assert [s["status"] for s in store.sessions()] == [status]
+    assert 3 <= kept < n_tasks
+    summary = run_experiment(spec, out, workers=2)
+    assert (summary.done_before, summary.done_now) == (kept, n_tasks - kept)
+    return kept
