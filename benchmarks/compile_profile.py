@@ -1,0 +1,60 @@
+"""Where a first solve's numba compile time goes (issue 11), from numba's compile events.
+
+Run it with an empty cache, or it measures loading instead of compiling:
+
+    NUMBA_CACHE_DIR=$(mktemp -d) python benchmarks/compile_profile.py [--robot panda] [--top 25]
+
+For each compiled function it prints the CPU time of its own compile ("own": LLVM work on its
+module, with the callees LLVM inlined there) and with its callees' compiles ("incl").
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from numba.core import event
+
+import eosma
+
+
+class CompileTimes(event.Listener):
+    """Own and inclusive CPU seconds per compiled function, from nested compile events."""
+
+    def __init__(self) -> None:
+        self.stack: list[list] = []
+        self.own: dict[str, float] = {}
+        self.incl: dict[str, float] = {}
+
+    def on_start(self, ev: event.Event) -> None:
+        name = ev.data["dispatcher"].py_func.__qualname__
+        self.stack.append([name, time.process_time(), 0.0])
+
+    def on_end(self, ev: event.Event) -> None:
+        name, t0, children = self.stack.pop()
+        spent = time.process_time() - t0
+        self.own[name] = self.own.get(name, 0.0) + spent - children
+        self.incl[name] = self.incl.get(name, 0.0) + spent
+        if self.stack:
+            self.stack[-1][2] += spent
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default="panda")
+    parser.add_argument("--top", type=int, default=25)
+    args = parser.parse_args()
+    arm = eosma.get_robot(args.robot)
+    pose = arm.fk(arm.random_q(np.random.default_rng(0)))
+    times = CompileTimes()
+    t0 = time.process_time()
+    with event.install_listener("numba:compile", times):
+        eosma.solve_ik(arm, pose, seed=0)
+    print(f"first solve_ik on {args.robot}: {time.process_time() - t0:.2f} s CPU")
+    for name, own in sorted(times.own.items(), key=lambda kv: -kv[1])[:args.top]:
+        print(f"{own:6.2f} own {times.incl[name]:6.2f} incl  {name}")
+
+
+if __name__ == "__main__":
+    main()
