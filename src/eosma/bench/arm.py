@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from eosma.bench.errors import SpecError
-from eosma.kinematics import Chain
+from eosma.kinematics import Chain, get_robot
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,7 @@ class UrdfSource:
 
 
 def file_sha256(path: str | Path) -> str:
+    """The SHA-256 of a file's bytes (hex), or a SpecError saying why it cannot be read."""
     try:
         return hashlib.sha256(Path(path).read_bytes()).hexdigest()
     except OSError as exc:
@@ -75,6 +76,4 @@ def experiment_chain(robot: str, urdf: UrdfSource | None) -> Chain:
     """The chain of an experiment: its URDF source's, else the built-in ``robot``."""
     if urdf is not None:
         return urdf.chain()
-    from eosma.kinematics import get_robot
-
     return get_robot(robot)
