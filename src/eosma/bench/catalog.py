@@ -8,9 +8,10 @@ import tomllib
 from pathlib import Path
 
 from eosma.bench.errors import SpecError
-from eosma.bench.spec import MULTIOBJECTIVE, PAPER_ARCHIVE, PAPER_MO_RUNS, ExperimentSpec
+from eosma.bench.spec import MULTIOBJECTIVE, ExperimentSpec
 from eosma.bench.spec_items import AlgorithmEntry, TargetSpec
 from eosma.optim.registry import importable_algorithms
+from eosma.paper import MO_ARCHIVE, MO_RUNS
 
 
 def _all_single_objective() -> tuple[AlgorithmEntry, ...]:
@@ -49,7 +50,7 @@ def builtin_spec(name: str) -> ExperimentSpec:
             entries.append(AlgorithmEntry(HYBRID, HYBRID))
         return ExperimentSpec(name=name, mode=MULTIOBJECTIVE, algorithms=tuple(entries),
                               targets=TargetSpec(count=None, pose=poses[name]),
-                              runs=PAPER_MO_RUNS, archive_size=PAPER_ARCHIVE, metric="euler",
+                              runs=MO_RUNS, archive_size=MO_ARCHIVE, metric="euler",
                               notes=tuple(notes))
     if name not in BUILTIN:
         raise SpecError(f"unknown built-in spec {name!r}; built-in: {', '.join(BUILTIN)}")

@@ -72,8 +72,6 @@ from eosma.paper import MO_ARCHIVE, MO_BUDGET, MO_RUNS, TABLE3
 
 # Table 3's budgets and the multi-objective study's (eosma.paper)
 PAPER_BUDGET = {**TABLE3, MULTIOBJECTIVE: MO_BUDGET}
-PAPER_ARCHIVE = MO_ARCHIVE
-PAPER_MO_RUNS = MO_RUNS
 
 BUDGETS = ("iterations", "nfev")  # the paper's N and T for all; or equal evaluations N·T
 _TOP_KEYS = ("name", "robot", "urdf", "base_link", "tip_link", "urdf_sha256", "mode",
@@ -192,7 +190,7 @@ class ExperimentSpec:
             raise SpecError('mode = "biobjective" takes one target: targets.pose = "P1" / "P2" '
                             "or targets.values = [x, y, z, α, β, γ] (m, rad)")
         if self.archive_size is None:
-            object.__setattr__(self, "archive_size", PAPER_ARCHIVE)
+            object.__setattr__(self, "archive_size", MO_ARCHIVE)
         integer(self.archive_size, "archive_size", 1)
         ref = self.ref
         if ref is None:
@@ -294,7 +292,7 @@ class ExperimentSpec:
             fields["success_threshold"] = number(data["success_threshold"],
                                                   "success_threshold")
         if multi:
-            fields.setdefault("runs", PAPER_MO_RUNS)
+            fields.setdefault("runs", MO_RUNS)
         if raw_targets.get("pose") is not None or raw_targets.get("values") is not None:
             targets = TargetSpec(count=raw_targets.get("count"), seed=raw_targets.get("seed"),
                                  file=raw_targets.get("file"), pose=raw_targets.get("pose"),
