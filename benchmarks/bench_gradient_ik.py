@@ -19,6 +19,8 @@ Sections (``--sections``, default all):
 * ``path``: ``solve_path`` on the FK of a smooth Panda joint path q(t) = q_mid + 0.4·sin(2π t
   f_j + φ_j), t in [0, 1] (``--path-poses``), from q(0); and on a 200-pose ``straight_line``
   between two random reachable poses, from the first one's joints.
+* ``paths``: per robot, ``--sine-paths`` random sine paths of that family, greedy against
+  smoothed (paths with a step over twice their own, median wall times).
 
 Facts: ``ik_LM``'s ``tol`` bounds E = ½·eᵀe, not the error: 1e-20 means ‖e‖ < 1.4e-10 (1e-14
 would only give 1.4e-7). Its first search starts at our q0; its restarts draw from Eigen's
@@ -212,9 +214,9 @@ def path(args, kid) -> dict:
     cases = {f"sine joint path, {args.path_poses} poses": (chain.fk(Qp), Qp[0], Qp),
              "straight_line, 200 poses": (eosma.straight_line(chain.fk(qa), chain.fk(qb), 200),
                                           qa, None)}
-    eosma.solve_path(chain, chain.fk(Qp[:10]), q0=Qp[0])  # warm-up
     out, rows = {}, []
     for label, (poses, q0, Qtrue) in cases.items():
+        eosma.solve_path(chain, poses, q0=q0)  # warm-up: each case once, untimed
         t0 = time.perf_counter()
         res = eosma.solve_path(chain, poses, q0=q0)
         wall = time.perf_counter() - t0
@@ -238,6 +240,44 @@ def path(args, kid) -> dict:
     return out
 
 
+def sine_paths(args, kid) -> dict:
+    """Per robot, ``--sine-paths`` random 1000-pose sine paths round the middle of the limits
+    (the ``path`` family; for the iiwa that is its stretched singularity): solve_path with
+    ``smooth=False`` (the greedy pass) and with the default smoothing. Counts the paths whose
+    largest step is over twice the path's own largest step, and the median wall times."""
+    names = [r.strip() for r in args.robots.split(",") if r.strip()]
+    rngs = [np.random.default_rng(s) for s in kid.spawn(len(names))]
+    out, rows = {}, []
+    for name, rng in zip(names, rngs, strict=True):
+        chain = get_chain(name)
+        r = {"paths": args.sine_paths, "greedy_over_2x": 0, "smooth_over_2x": 0,
+             "greedy_ms": [], "smooth_ms": [], "ratios": [], "all_reached": True}
+        eosma.solve_path(chain, chain.fk(chain.random_q(rng, 20)), q0=chain.random_q(rng))
+        for _ in range(args.sine_paths):
+            f, phi = rng.uniform(0.5, 1.5, chain.dof), rng.uniform(0, 2 * math.pi, chain.dof)
+            t = np.linspace(0.0, 1.0, args.path_poses)[:, None]
+            Q = (chain.lower + chain.upper) / 2 + 0.4 * np.sin(2 * math.pi * t * f + phi)
+            poses, own = chain.fk(Q), float(np.abs(np.diff(Q, axis=0)).max())
+            for key, smooth in (("greedy", False), ("smooth", True)):
+                t0 = time.perf_counter()
+                res = eosma.solve_path(chain, poses, q0=Q[0], seed=0, smooth=smooth)
+                r[f"{key}_ms"].append((time.perf_counter() - t0) * 1e3)
+                r[f"{key}_over_2x"] += res.max_step > 2 * own
+                r["all_reached"] &= bool(score(chain, res.q, poses).all())
+            r["ratios"].append(res.max_step / own)
+        for key in ("greedy_ms", "smooth_ms"):
+            r[key] = float(np.median(r[key]))
+        out[name] = r
+        rows.append([name, f"{r['greedy_over_2x']} of {r['paths']}",
+                     f"{r['smooth_over_2x']} of {r['paths']}", f"{r['greedy_ms']:.1f}",
+                     f"{r['smooth_ms']:.1f}", "yes" if r["all_reached"] else "no"])
+        print(f"  sine paths {name} done", flush=True)
+    table(f"random sine paths ({args.path_poses} poses): steps over 2x the path's own",
+          ["robot", "greedy (smooth=False)", "smoothed (default)", "greedy median ms",
+           "smoothed median ms", "every pose at 1e-9"], rows)
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--poses", type=int, default=1000)
@@ -245,16 +285,17 @@ def main() -> None:
     parser.add_argument("--robots", default=ROBOTS)
     parser.add_argument("--batch-size", type=int, default=10_000)
     parser.add_argument("--path-poses", type=int, default=1000)
-    parser.add_argument("--sections", default="race,batch,path")
+    parser.add_argument("--sine-paths", type=int, default=20)
+    parser.add_argument("--sections", default="race,batch,path,paths")
     parser.add_argument("--json", help="also write every figure to this file")
     args = parser.parse_args()
     import roboticstoolbox
 
-    kids = np.random.SeedSequence(args.seed).spawn(7)
+    kids = np.random.SeedSequence(args.seed).spawn(8)
     report = {"args": vars(args), "roboticstoolbox": roboticstoolbox.__version__,
               "numpy": np.__version__}
     sections = {"race": lambda: race(args, kids[:5]), "batch": lambda: batch(args, kids[5]),
-                "path": lambda: path(args, kids[6])}
+                "path": lambda: path(args, kids[6]), "paths": lambda: sine_paths(args, kids[7])}
     for name in args.sections.split(","):
         report[name] = sections[name.strip()]()
     if args.json:

@@ -265,6 +265,30 @@ def test_path_from_q0_and_poses_file(capsys, tmp_path, panda):
     np.testing.assert_allclose(data["q0"], q0)
 
 
+def test_path_smooths_unless_told_not_to(capsys, tmp_path):
+    """An iiwa path round its stretched singularity, where the pose-by-pose answers jump:
+    the default smooths it (less motion, every pose kept), --no-smooth keeps the jumps."""
+    from tests.ik.test_path_smooth import _sine_around_centre
+
+    iiwa = get_robot("iiwa14")
+    Q = _sine_around_centre(iiwa, 300, np.random.default_rng(64))
+    path = tmp_path / "poses.npy"
+    np.save(path, iiwa.fk(Q))
+    runs = {}
+    for flag in ((), ("--no-smooth",)):
+        out = tmp_path / ("plain" if flag else "smooth")
+        _, stdout, _ = run(capsys, "path", "--robot", "iiwa14", "--poses-file", path,
+                              "--q0", *Q[0], "--out", out, "--seed", 1, "--json", *flag)
+        data = json.loads(stdout)
+        assert data["solved"] == 300
+        q = np.array([q_of(r, 7) for r in read_csv(out / "path.csv")])
+        assert_reaches(iiwa, q, iiwa.fk(Q))
+        runs[flag] = (data, float((np.diff(q, axis=0) ** 2).sum()))
+    (smooth, e_smooth), (plain, e_plain) = runs[()], runs[("--no-smooth",)]
+    assert plain["smoothing_sweeps"] == 0 < smooth["smoothing_sweeps"]
+    assert e_smooth < e_plain
+
+
 @pytest.mark.parametrize("extra", [
     ("--start", "0.3", "0.4", "0.5", "0", "0", "0"),  # no --end
     ("--start", "0.3", "0.4", "0.5", "0", "0", "0", "--end", "0.5", "0", "0.5", "0", "0", "0",

@@ -196,7 +196,8 @@ def cmd_path(args: argparse.Namespace) -> int:
         q0, seed = first.q, first.seed
         if not first.success:
             note(f"pose 0 not reached ({first.reason}); the path starts from the best found")
-    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed)
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed,
+                     smooth=args.smooth)
     unit = args.angle_unit
     out.mkdir(parents=True, exist_ok=True)
     csv_file, figure = out / "path.csv", out / f"path.{args.format}"
@@ -214,6 +215,7 @@ def cmd_path(args: argparse.Namespace) -> int:
             "robot": chain.name, "poses": len(q), "solved": solved, "continuous": ok,
             "max_step_rad": res.max_step, "mode": res.mode, "seed": res.seed,
             "time_s": res.time_s, "angle_unit": unit,
+            "smoothing_sweeps": res.settings["smooth_sweeps"],
             "q0": from_rad(np.asarray(q0), unit).tolist(),
             "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
             "discontinuities": [{"index": d.index, "reason": d.reason}

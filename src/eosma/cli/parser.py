@@ -223,6 +223,10 @@ def add_path_parser(sub) -> None:
     p.add_argument("--max-step", type=real(0, low_open=True), metavar="ANGLE",
                    help="largest joint change between poses, in --angle-unit; a larger one is "
                         "a discontinuity (default: only branch jumps and misses are)")
+    p.add_argument("--no-smooth", dest="smooth", action="store_false",
+                   help="keep the pose-by-pose answers; by default a path with a step over "
+                        "twice its median step is smoothed (least total joint motion, every "
+                        "pose kept)")
     p.add_argument("--mode", choices=("position", "pose"),
                    help="default: pose when the poses carry an orientation")
     p.add_argument("--seed", type=SEED, help="random seed (default: fresh, and printed)")

@@ -239,7 +239,8 @@ def track(frames, jtypes, lb, ub, targets, use_rot, tol, q0, named, null_gain, r
           weights, Q, S):
     """A path: pose k is refined from the answer to pose k − 1 (pose 0 from q0), which is
     also its q_ref (with the null-space walk towards it when null_gain > 0), so the closest
-    branch is followed; the fallbacks run only where that fails."""
+    branch is followed; the fallbacks run only where that fails. After a pose not reached,
+    the next one is refined from the last answer that was."""
     n = lb.shape[0]
     prev = np.empty(n)
     copy_vec(prev, q0)
@@ -247,6 +248,6 @@ def track(frames, jtypes, lb, ub, targets, use_rot, tol, q0, named, null_gain, r
     for k in range(targets.shape[0]):
         solve_one(frames, jtypes, lb, ub, targets[k], use_rot, tol, empty, prev, named,
                   null_gain, root, k, budget, weights, Q[k], S[k])
-        if S[k, STATUS] != BAD_TARGET:
+        if S[k, STATUS] != BAD_TARGET and S[k, STATUS] != NOT_REACHED:
             for j in range(n):
                 prev[j] = Q[k, j]

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from eosma.checks import Param, real_array
-from eosma.ik import _solver
+from eosma.ik import _solver, path_smooth
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, pose_matrix_problem
 from eosma.kinematics import Chain
@@ -68,6 +68,8 @@ LM_STEPS = 30  # per start
 LONG_LM_STEPS = 300  # after an EOSMA start
 GLOBAL_POP, GLOBAL_ITERS = 20, 30
 NULL_GAIN = 0.1
+SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
+JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
 
 _FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
@@ -355,15 +357,28 @@ def _part(rows: np.ndarray, part: slice) -> np.ndarray:
     return rows[part] if rows.shape[0] > 1 else rows
 
 
+def _has_jump(Q: np.ndarray) -> bool:
+    """Whether a joint path (rows in order) has a step over JUMP_FACTOR × its median step."""
+    steps = np.abs(np.diff(Q, axis=0)).max(axis=1)
+    return steps.size > 1 and bool(steps.max() > JUMP_FACTOR * np.median(steps))
+
+
 def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float | None = None,
                max_step: float | None = None, seed=None, max_failures: int | None = None,
-               null_gain: float = NULL_GAIN) -> PathResult:
+               null_gain: float = NULL_GAIN, smooth: bool = True) -> PathResult:
     """EOSMA-LM along ``poses`` in order: pose k is refined from the answer to pose k − 1
-    (pose 0 from ``q0``), so the branch of ``q0`` is followed. A pose that only a fallback
-    start reaches, a pose not reached, and a joint step over ``max_step`` (rad, largest joint
-    change) are each reported as a :class:`Discontinuity`."""
+    (pose 0 from ``q0``), so the branch of ``q0`` is followed. Then, with ``smooth`` (the
+    default), the whole path's squared joint motion Σ‖q_k − q_{k−1}‖² is minimised in the
+    null spaces with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`; pose 0 and the
+    first pose after one not reached stay as solved), when the greedy pass has a step over
+    ``JUMP_FACTOR`` (2) times its median step: that pass drifts along the self-motion and then
+    jumps, and smoothing spreads such jumps over the path. A pose that
+    only a fallback start reaches, a pose not reached, and a joint step over ``max_step`` (rad,
+    largest joint change) are each reported as a :class:`Discontinuity`."""
     t0 = time.perf_counter()
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
+    if not isinstance(smooth, bool | np.bool_):
+        raise TypeError(f"smooth must be True or False, got {smooth!r}")
     if max_step is not None and not (isinstance(max_step, int | float) and max_step > 0
                                      and np.isfinite(max_step)):
         raise ValueError(f"max_step must be a positive number of radians, got {max_step!r}")
@@ -379,6 +394,18 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
                   use_rot, tol, start, _named(chain), null_gain, root, _budget(max_failures),
                   _solver.GLOBAL_WEIGHTS, Q, S)
     success = _success(S, tol, use_rot)
+    for i in range(k):
+        success[i] = success[i] and bad[i] is None
+    sweeps = 0
+    if smooth and k > 2 and _has_jump(Q[success]):
+        fixed = ~success
+        fixed[0] = True
+        fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
+        errors = S[:, [_solver.POS, _solver.ROT]]
+        sweeps, _, _ = path_smooth.smooth_path(
+            chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows), use_rot,
+            tol, Q, fixed, SMOOTH_SWEEPS, errors)
+        S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
     steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
     breaks = []
     for i in range(k):
@@ -398,5 +425,6 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
         rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(k, np.nan),
         steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0,
         mode="pose" if use_rot else "position", seed=seed_value,
-        settings={**settings(tol, max_failures, null_gain, use_rot), "max_step": max_step},
+        settings={**settings(tol, max_failures, null_gain, use_rot), "max_step": max_step,
+                  "smooth": smooth, "smooth_sweeps": int(sweeps)},
     )

@@ -63,12 +63,14 @@ def solve_ik_batch(robot: str | Chain, targets, *, seed=None, x0=None, q_ref=Non
 
 def solve_path(robot: str | Chain, poses, *, q0, tol: float | None = None,
                max_step: float | None = None, mode: str | None = None, seed=None,
-               max_failures: int | None = None,
-               null_gain: float = hybrid.NULL_GAIN) -> PathResult:
+               max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
+               smooth: bool = True) -> PathResult:
     """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`), each refined from the
-    previous answer (the first from ``q0``), so the closest branch is followed. Every
-    discontinuity (a joint step over ``max_step`` rad, a pose reached only by leaving the
-    branch, a pose not reached) is listed in ``discontinuities`` with its index and reason."""
+    previous answer (the first from ``q0``), so the closest branch is followed; then, with
+    ``smooth``, the path's total squared joint motion is minimised with every pose kept, which
+    spreads the jumps of that greedy pass over the poses around them. Every discontinuity (a
+    joint step over ``max_step`` rad, a pose reached only by leaving the branch, a pose not
+    reached) is listed in ``discontinuities`` with its index and reason."""
     return hybrid.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
                              mode=mode, seed=seed, max_failures=max_failures,
-                             null_gain=null_gain)
+                             null_gain=null_gain, smooth=smooth)
