@@ -20,8 +20,8 @@ def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
     T = arm.fk(arm.random_q(np.random.default_rng(0), 2))
     return [("EOSMA-LM: one target", lambda: solve_ik(arm, T[0], seed=0)),
             ("EOSMA-LM: a batch", lambda: solve_ik_batch(arm, T, seed=0)),
-            ("EOSMA-LM: a path", lambda: solve_path(arm, T, q0=arm.random_q(
-                np.random.default_rng(1)), seed=0))]
+            ("EOSMA-LM: a path", lambda: solve_path(  # with a jump, so it is smoothed too
+                arm, T[[0, 0, 0, 1]], q0=arm.random_q(np.random.default_rng(1)), seed=0))]
 
 
 def _algorithm_tasks() -> list[tuple[str, Callable[[], object]]]:

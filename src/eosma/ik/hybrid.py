@@ -40,7 +40,7 @@ triples (three seeds of the same 10,000), failures fell from 27 (nearest rule, 7
 
 from __future__ import annotations
 
-import secrets
+import os
 import time
 from functools import lru_cache
 from typing import Any
@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from eosma.checks import Param, real_array
-from eosma.ik import _solver, path_smooth
+from eosma.ik import _solver
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, pose_matrix_problem
 from eosma.kinematics import Chain
@@ -83,7 +83,7 @@ def root_words(seed) -> tuple[np.ndarray, int | None]:
     """The four 64-bit root words of ``seed`` (an int ≥ 0, a SeedSequence, a Generator or
     None for fresh entropy) and the int to report (the drawn one when ``seed`` is None)."""
     if seed is None:
-        seed = secrets.randbits(64)
+        seed = int.from_bytes(os.urandom(8), "little")  # (secrets would cost 3 ms of import)
     if isinstance(seed, np.random.SeedSequence):
         return seed.generate_state(4, np.uint64), None
     if isinstance(seed, np.random.Generator):
@@ -402,6 +402,8 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
         fixed[0] = True
         fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
         errors = S[:, [_solver.POS, _solver.ROT]]
+        from eosma.ik import path_smooth  # compiled code only paths need: loaded with them
+
         sweeps, _, _ = path_smooth.smooth_path(
             chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows), use_rot,
             tol, Q, fixed, SMOOTH_SWEEPS, errors)
