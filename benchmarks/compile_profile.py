@@ -5,7 +5,10 @@ Run it with an empty cache, or it measures loading instead of compiling:
     NUMBA_CACHE_DIR=$(mktemp -d) python benchmarks/compile_profile.py [--robot panda] [--top 25]
 
 For each compiled function it prints the CPU time of its own compile ("own": LLVM work on its
-module, with the callees LLVM inlined there) and with its callees' compiles ("incl").
+module, with the callees LLVM inlined there), with its callees' compiles ("incl") and how
+many times it was compiled ("n": one per specialization, i.e. per distinct argument types).
+``--signatures`` also lists the argument types of every specialization of a function compiled
+more than once.
 """
 
 from __future__ import annotations
@@ -26,9 +29,11 @@ class CompileTimes(event.Listener):
         self.stack: list[list] = []
         self.own: dict[str, float] = {}
         self.incl: dict[str, float] = {}
+        self.signatures: dict[str, list[tuple]] = {}
 
     def on_start(self, ev: event.Event) -> None:
         name = ev.data["dispatcher"].py_func.__qualname__
+        self.signatures.setdefault(name, []).append(tuple(ev.data["args"]))
         self.stack.append([name, time.process_time(), 0.0])
 
     def on_end(self, ev: event.Event) -> None:
@@ -44,6 +49,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="panda")
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--signatures", action="store_true",
+                        help="list the argument types of functions compiled more than once")
     args = parser.parse_args()
     arm = eosma.get_robot(args.robot)
     pose = arm.fk(arm.random_q(np.random.default_rng(0)))
@@ -51,9 +58,17 @@ def main() -> None:
     t0 = time.process_time()
     with event.install_listener("numba:compile", times):
         eosma.solve_ik(arm, pose, seed=0)
-    print(f"first solve_ik on {args.robot}: {time.process_time() - t0:.2f} s CPU")
+    print(f"first solve_ik on {args.robot}: {time.process_time() - t0:.2f} s CPU, "
+          f"{sum(map(len, times.signatures.values()))} compiles")
     for name, own in sorted(times.own.items(), key=lambda kv: -kv[1])[:args.top]:
-        print(f"{own:6.2f} own {times.incl[name]:6.2f} incl  {name}")
+        print(f"{own:6.2f} own {times.incl[name]:6.2f} incl {len(times.signatures[name]):3d} n"
+              f"  {name}")
+    if args.signatures:
+        for name, sigs in sorted(times.signatures.items()):
+            if len(sigs) > 1:
+                print(f"\n{name}: {len(sigs)} specializations")
+                for sig in sigs:
+                    print("   (" + ", ".join(map(str, sig)) + ")")
 
 
 if __name__ == "__main__":

@@ -194,12 +194,24 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     m = rows.shape[0]
     Q = np.empty((m, chain.dof))
     S = np.empty((m, _solver.N_STATS))
-    kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
     named = _named(chain) if global_phase else _named(chain)[:0]
-    kernel(chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows), use_rot,
-           tol, X0, Q_ref, named, null_gain, root, first, _budget(max_failures, global_phase),
-           _solver.GLOBAL_WEIGHTS, Q, S)
+    rows = _read_only(rows)
+    budget = _budget(max_failures, global_phase)
+    if m == 1:  # solve_one itself, with the argument types solve_many gives it: a first solve
+        # compiles no solve_many (whose own compile re-optimizes all of solve_one's code)
+        _solver.solve_one(chain.frames, chain.joint_types, chain.lower, chain.upper, rows[0],
+                          use_rot, tol, _first_row(X0), _first_row(Q_ref), named, null_gain,
+                          root, first, budget, _solver.GLOBAL_WEIGHTS, Q[0], S[0])
+        return Q, S
+    kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
+    kernel(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol, X0,
+           Q_ref, named, null_gain, root, first, budget, _solver.GLOBAL_WEIGHTS, Q, S)
     return Q, S
+
+
+def _first_row(A: np.ndarray) -> np.ndarray:
+    """What :func:`eosma.ik._solver._row` gives solve_one for target 0 of (0 or 1, n) rows."""
+    return A[0] if A.shape[0] == 1 else A.ravel()[:0]
 
 
 def _read_only(rows: np.ndarray) -> np.ndarray:
