@@ -135,7 +135,10 @@ def fk_population(frames: np.ndarray, jtypes: np.ndarray, X: np.ndarray, A: np.n
     """
     P = X.shape[0]
     n = jtypes.shape[0]
-    q = np.ascontiguousarray(X.T)
+    q = np.empty((X.shape[1], P))  # X.T in C order; a loop, not np.ascontiguousarray(X.T),
+    for j in range(X.shape[1]):  # whose generic copy is 2–3× this kernel's code in every
+        for k in range(P):  # caller's module
+            q[j, k] = X[k, j]
     S = np.empty(P)
     C = np.empty(P)
     M = frames[0]
