@@ -194,7 +194,10 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
     ea = np.empty(3)
     eb = np.empty(3)
     euler_eq26(T, ea)
-    euler_eq26(targets[0], eb)
+    for r in range(3):  # the target's rotation as a writable 3×4, like T: one compile of
+        for c in range(4):  # euler_eq26 (a read-only argument would be a second one)
+            T[r, c] = targets[0, r, c]
+    euler_eq26(T, eb)
     stats[EQ30] = np.sqrt((ea[0] - eb[0]) ** 2 + (ea[1] - eb[1]) ** 2 + (ea[2] - eb[2]) ** 2)
     stats[NFEV] = nfev
     stats[ATTEMPTS] = attempts
