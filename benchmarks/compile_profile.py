@@ -4,11 +4,13 @@ Run it with an empty cache, or it measures loading instead of compiling:
 
     NUMBA_CACHE_DIR=$(mktemp -d) python benchmarks/compile_profile.py [--robot panda] [--top 25]
 
-For each compiled function it prints the CPU time of its own compile ("own": LLVM work on its
-module, with the callees LLVM inlined there), with its callees' compiles ("incl") and how
-many times it was compiled ("n": one per specialization, i.e. per distinct argument types).
-``--signatures`` also lists the argument types of every specialization of a function compiled
-more than once.
+For each compiled function it prints the CPU time of its own compile ("own": typing, lowering
+and LLVM work on its module, which holds a copy of every callee's code, optimized and emitted
+again there), with its callees' compiles ("incl") and how many times it was compiled ("n": one
+per specialization, i.e. per distinct argument types; an object-mode block lifted out of a
+function counts as one more). ``--signatures`` also lists the argument types of every
+specialization of a function compiled more than once. The pose comes from ``arm.fk``, so the
+forward-kinematics kernels that compiles are not counted.
 """
 
 from __future__ import annotations
