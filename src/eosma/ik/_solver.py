@@ -40,7 +40,7 @@ FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACH
 POS, ROT, EQ30, NFEV, ATTEMPTS, STATUS, WITHIN, ROTATION = range(8)
 N_STATS = 8
 # Fields of the int64 ``budget`` record: local / random / global starts, EOSMA population and
-# iterations, LM steps per start (short; long after an EOSMA start)
+# iterations, LM steps per start (short; long after an EOSMA start and from q_ref)
 B_LOCAL, B_RANDOM, B_GLOBAL, B_POP, B_ITERS, B_STEPS, B_LONG_STEPS = range(7)
 N_BUDGET = 7
 
@@ -167,7 +167,10 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
         nfev += ev
         for j in range(n):
             q[j] = min(max(q[j], lb[j]), ub[j])
-        steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL else budget[B_STEPS]
+        # the long budget after an EOSMA start, and from q_ref: a q_ref refinement that needs
+        # more than the short one would otherwise leave the branch for a fallback start
+        steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL or kind == FROM_Q_REF else \
+            budget[B_STEPS]
         aim = np.int64(-1)  # the nearest rotation at every step, or, for every second random
         r = a - n_seeds - local_budget[B_LOCAL]  # start of several rotations, one in turn
         if kind == FROM_RANDOM and targets.shape[0] > 1 and r % 2 == 1:
