@@ -40,7 +40,8 @@ FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACH
 POS, ROT, EQ30, NFEV, ATTEMPTS, STATUS, WITHIN, ROTATION = range(8)
 N_STATS = 8
 # Fields of the int64 ``budget`` record: local / random / global starts, EOSMA population and
-# iterations, LM steps per start (short; long after an EOSMA start and from q_ref)
+# iterations, LM steps per start (short; long after an EOSMA start and from a q_ref near the
+# target)
 B_LOCAL, B_RANDOM, B_GLOBAL, B_POP, B_ITERS, B_STEPS, B_LONG_STEPS = range(7)
 N_BUDGET = 7
 
@@ -69,6 +70,19 @@ def attempt_stream(root, index, attempt, st):
         st[k] = _splitmix(root[k] ^ _splitmix(key + uint64(k)))
     if st[0] == 0 and st[1] == 0 and st[2] == 0 and st[3] == 0:
         st[0] = uint64(0x9E3779B97F4A7C15)
+
+
+# A q_ref whose pose is this close to the target (m and rad) gets the long LM budget
+NEAR = 0.1
+
+
+@njit(cache=True, error_model="numpy")
+def _near(frames, jtypes, q, targets, use_rot, T, J):
+    """Whether q's pose is within NEAR (m, rad) of the nearest target rotation."""
+    fk_jacobian(frames, jtypes, q, T, J)
+    e = np.zeros(6)
+    pos, ang = residual(T, targets[nearest(T, targets, use_rot)], use_rot, e)
+    return pos <= NEAR and ang <= NEAR
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -167,10 +181,9 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
         nfev += ev
         for j in range(n):
             q[j] = min(max(q[j], lb[j]), ub[j])
-        # the long budget after an EOSMA start, and from q_ref: a q_ref refinement that needs
-        # more than the short one would otherwise leave the branch for a fallback start
-        steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL or kind == FROM_Q_REF else \
-            budget[B_STEPS]
+        steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL else budget[B_STEPS]
+        if kind == FROM_Q_REF and _near(frames, jtypes, q, targets, use_rot, T, J):
+            steps = budget[B_LONG_STEPS]  # tracking: stay on q_ref's branch, not a fallback's
         aim = np.int64(-1)  # the nearest rotation at every step, or, for every second random
         r = a - n_seeds - local_budget[B_LOCAL]  # start of several rotations, one in turn
         if kind == FROM_RANDOM and targets.shape[0] > 1 and r % 2 == 1:

@@ -6,12 +6,14 @@ Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, 
 robot's named configurations, ``RANDOM_STARTS`` uniform random starts, and the rest of the
 ``max_failures`` fallbacks as short EOSMA runs (N = 20, 30 iterations, scenario 2 operators)
 whose best point starts a refinement of ``LONG_LM_STEPS`` (for a target of several rotations,
-every second random start aims at one of them in turn; see below). The ``q_ref`` attempt gets
-``LONG_LM_STEPS`` too, and every other attempt at most ``LM_STEPS`` damped least-squares
-steps; the first that reaches ``tol`` (1e-9 m and 1e-9 rad) ends the search, and with
-``q_ref`` the answer then walks in the null space towards ``q_ref``. (Tracking 20 random
-walks of 100 steps per arm with ``q_ref`` = the previous answer, 30 steps from ``q_ref`` left
-the branch for a fallback start on 6 Panda and 2 xArm7 poses, 300 on 3 and 0.)
+every second random start aims at one of them in turn; see below). A ``q_ref`` whose pose is
+within 0.1 m and 0.1 rad of the target (tracking) gets ``LONG_LM_STEPS`` too, every other
+attempt at most ``LM_STEPS`` damped least-squares steps; the first that reaches ``tol`` (1e-9
+m and 1e-9 rad) ends the search, and with ``q_ref`` the answer then walks in the null space
+towards ``q_ref``. (Tracking 20 random walks of 100 steps per arm with ``q_ref`` = the
+previous answer, 30 steps from ``q_ref`` left the branch for a fallback start on 6 Panda and 2
+xArm7 poses, 300 on 3 and 0. A far ``q_ref``, such as a named configuration for a random pose,
+keeps the short budget: 300 steps there cost 27 % of the p95 time on 500 Panda poses.)
 
 Why this order and budget (measured on 1000 random reachable poses per robot, seed-free
 attempts only, one thread, kernel time per target; ``benchmarks/bench_gradient_ik.py``):
@@ -68,7 +70,7 @@ MAX_FAILURES = LOCAL_STARTS + RANDOM_STARTS + GLOBAL_STARTS
 # none of 30,000 (issue 11).
 MAX_FAILURES_SET = MAX_FAILURES + 50
 LM_STEPS = 30  # per start
-LONG_LM_STEPS = 300  # after an EOSMA start, and from q_ref
+LONG_LM_STEPS = 300  # after an EOSMA start, and from a q_ref near the target
 GLOBAL_POP, GLOBAL_ITERS = 20, 30
 NULL_GAIN = 0.1
 SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
