@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from eosma import get_robot, solve_path
+from eosma import get_robot, solve_ik, solve_path
 from eosma.ik import path_smooth
 from eosma.kinematics._kernels import fk_jacobian
 from tests.ik.test_fast_ik import _check_solutions
@@ -165,3 +165,37 @@ def test_smooth_must_be_a_bool():
         solve_path(chain, T, q0=chain.random_q(np.random.default_rng(0)), smooth="yes")
     with pytest.raises(TypeError, match="smooth must be True or False"):
         solve_path(chain, T, q0=chain.random_q(np.random.default_rng(0)), smooth=None)
+
+
+def test_a_slow_refinement_from_a_near_q_ref_stays_on_its_branch():
+    """Tracking a random joint walk with q_ref = the previous answer: wherever plain LM from
+    q_ref converges, but needs more than the short budget of steps, the answer still comes
+    from q_ref (not from a fallback start), as near as that LM run's."""
+    from eosma.ik import hybrid
+    from eosma.ik.lm_kernels import converge
+
+    chain = get_robot("panda")
+    rng = np.random.default_rng(np.random.SeedSequence(2022).spawn(8)[4].spawn(4)[0])
+    lo, hi = chain.lower, chain.upper
+    slow = 0
+    for _ in range(2):
+        q = chain.random_q(rng)
+        d = rng.uniform(-1.0, 1.0, chain.dof)
+        d /= np.abs(d).max()
+        prev, walk = q, []
+        for _ in range(100):
+            d[(q + 0.01 * d < lo) | (q + 0.01 * d > hi)] *= -1.0
+            q = q + 0.01 * d
+            walk.append(q)
+        for T in chain.fk(np.array(walk)):
+            lm = prev.copy()
+            pos, ang, steps = converge(chain.frames, chain.joint_types, lm, lo, hi,
+                                       np.ascontiguousarray(T[None, :3]), np.int64(-1), True,
+                                       1e-9, np.int64(hybrid.LONG_LM_STEPS))
+            res = solve_ik(chain, T, q_ref=prev, seed=0)
+            if pos <= 1e-9 and ang <= 1e-9 and steps > hybrid.LM_STEPS:
+                slow += 1
+                assert res.found_from == "q_ref"
+                assert np.linalg.norm(res.q - prev) <= np.linalg.norm(lm - prev) + 1e-9
+            prev = res.q
+    assert slow >= 1  # the walk has such a pose (the first case has one at step 64)
