@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit, prange, uint64
 
 from eosma._loops import copy_vec, fill_vec
-from eosma.ik.lm_kernels import closest, converge, nearest, residual
+from eosma.ik.lm_kernels import closest, converge, nearest, residual, residual_set
 from eosma.kinematics._kernels import ChainArrays, euler_eq26, fk_jacobian
 from eosma.objectives.ik_kernel import IK_POSE_GEODESIC, IK_POSITION
 from eosma.optim.eosma import eosma_kernel
@@ -80,8 +80,7 @@ NEAR = 0.1
 def _near(frames, jtypes, q, targets, use_rot, T, J):
     """Whether q's pose is within NEAR (m, rad) of the nearest target rotation."""
     fk_jacobian(frames, jtypes, q, T, J)
-    e = np.zeros(6)
-    pos, ang = residual(T, targets[nearest(T, targets, use_rot)], use_rot, e)
+    pos, ang = residual_set(T, targets, np.int64(-1), use_rot, np.zeros(6))
     return pos <= NEAR and ang <= NEAR
 
 

@@ -389,9 +389,9 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
     null spaces with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`; pose 0 and the
     first pose after one not reached stay as solved), when the greedy pass has a step over
     ``JUMP_FACTOR`` (2) times its median step: that pass drifts along the self-motion and then
-    jumps, and smoothing spreads such jumps over the path. A pose that
-    only a fallback start reaches, a pose not reached, and a joint step over ``max_step`` (rad,
-    largest joint change) are each reported as a :class:`Discontinuity`."""
+    jumps, and smoothing spreads such jumps over the path. A pose that only a fallback start
+    reaches, a pose not reached, and a joint step over ``max_step`` (rad, largest joint change)
+    are each reported as a :class:`Discontinuity`."""
     t0 = time.perf_counter()
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     if not isinstance(smooth, bool | np.bool_):
@@ -411,8 +411,7 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
                   use_rot, tol, start, _named(chain), null_gain, root, _budget(max_failures),
                   _solver.GLOBAL_WEIGHTS, Q, S)
     success = _success(S, tol, use_rot)
-    for i in range(k):
-        success[i] = success[i] and bad[i] is None
+    success &= np.array([b is None for b in bad])  # a bad row is never reached
     sweeps = 0
     if smooth and k > 2 and _has_jump(Q[success]):
         fixed = ~success
@@ -429,8 +428,7 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
     breaks = []
     for i in range(k):
         status = int(S[i, _solver.STATUS])
-        if bad[i] is not None or not success[i]:
-            success[i] = False
+        if not success[i]:
             breaks.append(Discontinuity(i, "not reached: " + _reason(
                 chain, S[i], rows[i, 0, :, 3], tol, use_rot, bad[i])))
         elif status != _solver.FROM_Q_REF:

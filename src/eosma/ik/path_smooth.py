@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from eosma._loops import copy_mat, copy_vec
-from eosma.ik.lm_kernels import converge, nearest, residual
+from eosma.ik.lm_kernels import converge, residual_set
 from eosma.kinematics._kernels import fk_jacobian
 
 _LAMBDA0 = 1e-2
@@ -37,9 +37,9 @@ _REL_GAIN = 1e-4  # a kept sweep that lowers the energy by less ends the smoothi
 @njit(cache=True, error_model="numpy")
 def null_basis(J, m, N, A, L, P):
     """N (n, n − m) ← an orthonormal basis of the null space of J[:m] (A, L: (m, m)
-    workspace, P: (n, n)): modified Gram–Schmidt
-    on the columns of P = I − J⁺J (J⁺ = Jᵀ(JJᵀ)⁻¹, one Cholesky factor of JJᵀ), the largest
-    remaining column first. Returns False when JJᵀ is singular to working precision."""
+    workspace, P: (n, n)): modified Gram–Schmidt on the columns of P = I − J⁺J (J⁺ =
+    Jᵀ(JJᵀ)⁻¹, one Cholesky factor of JJᵀ), the largest remaining column first. Returns False
+    when JJᵀ is singular to working precision."""
     n = J.shape[1]
     r = n - m
     for i in range(m):
@@ -120,7 +120,7 @@ def _cholesky_solve(D, B, L, X):
 
 @njit(cache=True, error_model="numpy")
 def path_energy(Q, fixed):
-    """Σ ‖q_k − q_{k−1}‖² over consecutive poses that are both free or free and fixed."""
+    """Σ ‖q_k − q_{k−1}‖² over the consecutive pairs of poses that are not both fixed."""
     E = 0.0
     for k in range(1, Q.shape[0]):
         if fixed[k] and fixed[k - 1]:
@@ -188,7 +188,7 @@ def _sweep_step(Q, Nb, fixed, lam, X):
         for i in range(r):
             B[i, r] = b[k, i]
             for c in range(r):
-                B[i, c] = Lk[k + 1, c, i] if k + 1 < K and not fixed[k + 1] else 0.0
+                B[i, c] = Lk[k + 1, c, i] if k + 1 < K else 0.0  # 0 where k + 1 is fixed
         if not _cholesky_solve(Dp[k], B, W, Xs):
             return False
         for i in range(r):
@@ -231,8 +231,7 @@ def smooth_path(frames, jtypes, lb, ub, targets, use_rot, tol, Q, fixed, max_swe
     for k in range(Q.shape[0]):
         if not fixed[k]:
             fk_jacobian(frames, jtypes, Q[k], T, J)
-            errors[k, 0], errors[k, 1] = residual(T, targets[k, nearest(T, targets[k], use_rot)],
-                                                  use_rot, e)
+            errors[k, 0], errors[k, 1] = residual_set(T, targets[k], np.int64(-1), use_rot, e)
     return kept, E0, E
 
 

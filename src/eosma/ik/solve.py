@@ -67,8 +67,9 @@ def solve_path(robot: str | Chain, poses, *, q0, tol: float | None = None,
                smooth: bool = True) -> PathResult:
     """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`), each refined from the
     previous answer (the first from ``q0``), so the closest branch is followed; then, with
-    ``smooth``, the path's total squared joint motion is minimised with every pose kept, which
-    spreads the jumps of that greedy pass over the poses around them. Every discontinuity (a
+    ``smooth``, where that greedy pass has a step over twice its median step, the path's total
+    squared joint motion is minimised with every pose kept, which spreads its jumps over the
+    poses around them. Every discontinuity (a
     joint step over ``max_step`` rad, a pose reached only by leaving the branch, a pose not
     reached) is listed in ``discontinuities`` with its index and reason."""
     return hybrid.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
