@@ -37,6 +37,13 @@ def fill_vec(dst, value):
 
 
 @njit(cache=True, inline="always")
+def clip_vec(x, lb, ub):
+    """x[:] = min(max(x, lb), ub), in place."""
+    for j in range(x.shape[0]):
+        x[j] = min(max(x[j], lb[j]), ub[j])
+
+
+@njit(cache=True, inline="always")
 def distance(a, b):
     """‖a − b‖₂, summed in index order."""
     s = 0.0

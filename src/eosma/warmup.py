@@ -1,7 +1,8 @@
 """Compile ahead of time (``eosma warmup``): each task runs one tiny call through a compiled
 path, so numba compiles it once into the disk cache (:mod:`eosma._cache`) and later
-processes load it. By default the default IK method's three kernels (one target, a batch, a
-path); with ``everything`` also every registered algorithm and the Pareto front polish."""
+processes load it. By default the default IK method's kernels (one target and a batch, each
+with its EOSMA phase, and a path); with ``everything`` also every registered algorithm and the
+Pareto front polish."""
 
 from __future__ import annotations
 
@@ -18,8 +19,14 @@ def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
 
     arm = get_robot("panda")
     T = arm.fk(arm.random_q(np.random.default_rng(0), 2))
+    far = T.copy()  # out of reach: the local phase fails, so the EOSMA phase runs (2 starts)
+    far[:, :3, 3] = 3.0
     return [("EOSMA-LM: one target", lambda: solve_ik(arm, T[0], seed=0)),
             ("EOSMA-LM: a batch", lambda: solve_ik_batch(arm, T, seed=0)),
+            ("EOSMA-LM: its EOSMA phase, one target",
+             lambda: solve_ik(arm, far[0], seed=0, max_failures=60)),
+            ("EOSMA-LM: its EOSMA phase, a batch",
+             lambda: solve_ik_batch(arm, far, seed=0, max_failures=60)),
             ("EOSMA-LM: a path", lambda: solve_path(  # with a jump, so it is smoothed too
                 arm, T[[0, 0, 0, 1]], q0=arm.random_q(np.random.default_rng(1)), seed=0))]
 

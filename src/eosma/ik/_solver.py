@@ -1,5 +1,9 @@
-"""Compiled core of eosma's default IK method (EOSMA-LM): one call solves one target, or a
-whole batch, with no Python between its phases.
+"""Compiled core of eosma's default IK method (EOSMA-LM), in two compiled phases: the local
+phase (:func:`solve_local`, steps 1–4 up to the random starts) and the EOSMA phase
+(:func:`solve_global`, the rest of step 4), which runs only for targets the local phase left
+pending, about 2 in 10,000 random reachable poses. They are compiled apart so that a first
+solve compiles no EOSMA (half of the compile time, issue 11); between them Python only looks
+at the status column. :func:`solve_one` runs both for compiled callers (:func:`track`).
 
 Per target, in order (each attempt is a projected Levenberg–Marquardt run,
 :func:`eosma.ik.lm_kernels.converge`):
@@ -26,19 +30,21 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange, uint64
 
-from eosma._loops import copy_vec, fill_vec
+from eosma._loops import clip_vec, copy_vec, fill_vec
 from eosma.ik.lm_kernels import closest, converge, nearest, residual, residual_set
 from eosma.kinematics._kernels import ChainArrays, euler_eq26, fk_jacobian
 from eosma.objectives.ik_kernel import IK_POSE_GEODESIC, IK_POSITION
 from eosma.optim.eosma import eosma_kernel
 from eosma.optim.rng import rand
 
-# Outcome codes (``stats[:, STATUS]``)
-FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACHED, BAD_TARGET = \
-    range(8)
-# Columns of ``stats``; ROTATION: which of the target's rotations was reached
-POS, ROT, EQ30, NFEV, ATTEMPTS, STATUS, WITHIN, ROTATION = range(8)
-N_STATS = 8
+# Outcome codes (``stats[:, STATUS]``); PENDING: the local phase failed, the EOSMA phase is
+# to run (never in a finished result)
+FROM_X0, FROM_Q_REF, FROM_NAMED, FROM_LOCAL, FROM_RANDOM, FROM_GLOBAL, NOT_REACHED, BAD_TARGET, \
+    PENDING = range(9)
+# Columns of ``stats``; ROTATION: which of the target's rotations was reached; BEST: the
+# local phase's best pos + ang, for the EOSMA phase to go on from
+POS, ROT, EQ30, NFEV, ATTEMPTS, STATUS, WITHIN, ROTATION, BEST = range(9)
+N_STATS = 9
 # Fields of the int64 ``budget`` record: local / random / global starts, EOSMA population and
 # iterations, LM steps per start (short; long after an EOSMA start and from a q_ref near the
 # target)
@@ -85,23 +91,21 @@ def _near(frames, jtypes, q, targets, use_rot, T, J):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _start(a, x0, q_ref, named, lb, ub, root, index, budget, frames, jtypes, targets, use_rot,
-           weights, X0, st, q):
-    """Write the start of attempt ``a`` into q: x0, q_ref, the local starts around them, the
-    named configurations, the random starts, the EOSMA starts (global start g aims at target
-    rotation g mod K). Returns (its kind, evaluations spent)."""
+def _start(a, x0, q_ref, named, lb, ub, root, index, budget, st, q):
+    """Write the start of local attempt ``a`` into q: x0, q_ref, the local starts around
+    them, the named configurations, the random starts. Returns its kind."""
     n = lb.shape[0]
     has_x0 = x0.shape[0] == n
     has_ref = q_ref.shape[0] == n
     if has_x0:
         if a == 0:
             copy_vec(q, x0)
-            return FROM_X0, 0
+            return FROM_X0
         a -= 1
     if has_ref:
         if a == 0:
             copy_vec(q, q_ref)
-            return FROM_Q_REF, 0
+            return FROM_Q_REF
         a -= 1
     attempt_stream(root, index, a, st)
     if a < budget[B_LOCAL]:  # near the warm start or q_ref: a box of 0.05·2^a rad
@@ -109,41 +113,55 @@ def _start(a, x0, q_ref, named, lb, ub, root, index, budget, frames, jtypes, tar
         width = 0.05 * 2.0 ** a
         for j in range(n):
             q[j] = centre[j] + width * (2.0 * rand(st) - 1.0)
-        return FROM_LOCAL, 0
+        return FROM_LOCAL
     a -= budget[B_LOCAL]
     if a < named.shape[0]:
         copy_vec(q, named[a])
-        return FROM_NAMED, 0
-    a -= named.shape[0]
-    if a < budget[B_RANDOM]:
-        for j in range(n):
-            q[j] = lb[j] + (ub[j] - lb[j]) * rand(st)
-        return FROM_RANDOM, 0
-    a -= budget[B_RANDOM]
-    problem = (np.int64(IK_POSE_GEODESIC if use_rot else IK_POSITION), np.int64(1),
-               ChainArrays(frames, jtypes), targets[a % targets.shape[0]], weights, weights[:0],
-               np.int64(0))
-    for i in range(X0.shape[0]):
-        for j in range(n):
-            X0[i, j] = lb[j] + (ub[j] - lb[j]) * rand(st)
-    x, _, ev, _, _ = eosma_kernel(problem, lb, ub, X0, budget[B_ITERS], np.int64(1 << 62),
-                                  -np.inf, st, _EOSMA_PARAMS)
-    copy_vec(q, x)
-    return FROM_GLOBAL, ev
+        return FROM_NAMED
+    for j in range(n):
+        q[j] = lb[j] + (ub[j] - lb[j]) * rand(st)
+    return FROM_RANDOM
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _local_budget(x0, q_ref, named, budget):
+    """(The budget with the local starts turned into random ones when there is no x0 or
+    q_ref to search around, the number of local attempts: seeds, local, named, random.)"""
+    n_seeds = (1 if x0.shape[0] > 0 else 0) + (1 if q_ref.shape[0] > 0 else 0)
+    local_budget = np.empty_like(budget)
+    copy_vec(local_budget, budget)
+    if n_seeds == 0:
+        local_budget[B_RANDOM] += budget[B_LOCAL]
+        local_budget[B_LOCAL] = 0
+    return local_budget, n_seeds + named.shape[0] + local_budget[B_LOCAL] \
+        + local_budget[B_RANDOM]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _refine(frames, jtypes, lb, ub, targets, aim, use_rot, tol, steps, q, q_out, stats):
+    """Refine q (``steps`` LM steps), keep it in q_out when it is the best so far; returns
+    whether it reached ``tol``."""
+    pos, ang, it = converge(frames, jtypes, q, lb, ub, targets, aim, use_rot, tol, steps)
+    stats[NFEV] += it + 1
+    stats[ATTEMPTS] += 1
+    if pos + ang < stats[BEST]:
+        stats[BEST] = pos + ang
+        copy_vec(q_out, q)
+    return pos <= tol and ang <= tol
 
 
 @njit(cache=True, error_model="numpy")
-def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, null_gain,
-              root, index, budget, weights, q_out, stats):
-    """Solve one target into q_out (n,) and stats (N_STATS,); see the module text.
+def solve_local(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, null_gain,
+                root, index, budget, q_out, stats):
+    """The local phase of one target into q_out (n,) and stats (N_STATS,); see the module
+    text. Leaves ``stats[STATUS]`` = PENDING, with the best point so far in q_out, when no
+    local attempt reached ``tol`` and the budget has EOSMA starts: :func:`solve_global` goes
+    on from there (compiled apart, so that a first solve compiles no EOSMA).
 
     ``targets`` (K, 3, 4) is one pose (K = 1) or one position with the K rotations that all
     count (the four of an Eq. 26 triple); the nearest one is the goal at every step. ``x0``
     and ``q_ref`` are (n,) or empty, ``named`` (C, n), ``budget`` the int64 record indexed by
-    ``B_*``, ``weights`` the global phase's Eq. 28 weights (:data:`GLOBAL_WEIGHTS`, read-only
-    like ``targets``, so that its problem record has the type of a
-    :class:`~eosma.objectives.Problem`'s and one compiled EOSMA serves both). The best attempt
-    is kept when none reaches ``tol``.
+    ``B_*``. The best attempt is kept when none reaches ``tol``.
     """
     n = lb.shape[0]
     for r in range(3):
@@ -156,49 +174,84 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
                 stats[STATUS] = BAD_TARGET
                 stats[WITHIN] = 0.0
                 return
-    has_start = x0.shape[0] == n or q_ref.shape[0] == n
-    n_seeds = (1 if x0.shape[0] == n else 0) + (1 if q_ref.shape[0] == n else 0) + named.shape[0]
-    local_budget = np.empty_like(budget)
-    copy_vec(local_budget, budget)
-    if not has_start:  # no warm start to search around: those starts become random ones
-        local_budget[B_RANDOM] += budget[B_LOCAL]
-        local_budget[B_LOCAL] = 0
-    n_total = n_seeds + budget[B_LOCAL] + budget[B_RANDOM] + budget[B_GLOBAL]
+    local_budget, n_local = _local_budget(x0, q_ref, named, budget)
+    n_first_random = n_local - local_budget[B_RANDOM]
     q = np.empty(n)
     st = np.empty(4, dtype=np.uint64)
-    X0 = np.empty((budget[B_POP], n))
     T = np.empty((3, 4))
     J = np.empty((6, n))
-    best = np.inf
+    stats[NFEV] = 0.0
+    stats[ATTEMPTS] = 0.0
+    stats[BEST] = np.inf
     status = NOT_REACHED
-    nfev = 0
-    attempts = 0
-    for a in range(n_total):
-        attempts += 1
-        kind, ev = _start(a, x0, q_ref, named, lb, ub, root, index, local_budget, frames,
-                          jtypes, targets, use_rot, weights, X0, st, q)
-        nfev += ev
-        for j in range(n):
-            q[j] = min(max(q[j], lb[j]), ub[j])
-        steps = budget[B_LONG_STEPS] if kind == FROM_GLOBAL else budget[B_STEPS]
+    for a in range(n_local):
+        kind = _start(a, x0, q_ref, named, lb, ub, root, index, local_budget, st, q)
+        clip_vec(q, lb, ub)
+        steps = budget[B_STEPS]
         if kind == FROM_Q_REF and _near(frames, jtypes, q, targets, use_rot, T, J):
             steps = budget[B_LONG_STEPS]  # tracking: stay on q_ref's branch, not a fallback's
         aim = np.int64(-1)  # the nearest rotation at every step, or, for every second random
-        r = a - n_seeds - local_budget[B_LOCAL]  # start of several rotations, one in turn
+        r = a - n_first_random  # start of several rotations, one in turn
         if kind == FROM_RANDOM and targets.shape[0] > 1 and r % 2 == 1:
             aim = np.int64((r // 2) % targets.shape[0])
-        pos, ang, it = converge(frames, jtypes, q, lb, ub, targets, aim, use_rot, tol, steps)
-        nfev += it + 1
-        if pos + ang < best:
-            best = pos + ang
-            copy_vec(q_out, q)
-        if pos <= tol and ang <= tol:
+        if _refine(frames, jtypes, lb, ub, targets, aim, use_rot, tol, steps, q, q_out, stats):
             status = kind
             break
+    if status == NOT_REACHED and budget[B_GLOBAL] > 0:
+        stats[STATUS] = PENDING
+        return
+    _finish(frames, jtypes, lb, ub, targets, use_rot, tol, q_ref, null_gain, budget, status,
+            q_out, stats)
+
+
+@njit(cache=True, error_model="numpy")
+def solve_global(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, null_gain,
+                 root, index, budget, weights, q_out, stats):
+    """The EOSMA phase of a target that :func:`solve_local` left PENDING (same arguments, and
+    q_out and stats as it left them): the k-th start runs EOSMA (N = ``budget[B_POP]``,
+    ``budget[B_ITERS]`` iterations) aiming at target rotation k mod K, and its best point
+    starts a refinement of ``budget[B_LONG_STEPS]``. ``weights`` are its Eq. 28 weights
+    (:data:`GLOBAL_WEIGHTS`, read-only like ``targets``, so that its problem record has the
+    type of a :class:`~eosma.objectives.Problem`'s and one compiled EOSMA serves both)."""
+    n = lb.shape[0]
+    local_budget, _ = _local_budget(x0, q_ref, named, budget)
+    first_stream = local_budget[B_LOCAL] + named.shape[0] + local_budget[B_RANDOM]
+    q = np.empty(n)
+    st = np.empty(4, dtype=np.uint64)
+    X0 = np.empty((budget[B_POP], n))
+    status = NOT_REACHED
+    for g in range(budget[B_GLOBAL]):
+        problem = (np.int64(IK_POSE_GEODESIC if use_rot else IK_POSITION), np.int64(1),
+                   ChainArrays(frames, jtypes), targets[g % targets.shape[0]], weights,
+                   weights[:0], np.int64(0))
+        attempt_stream(root, index, first_stream + g, st)
+        for i in range(X0.shape[0]):
+            for j in range(n):
+                X0[i, j] = lb[j] + (ub[j] - lb[j]) * rand(st)
+        x, _, ev, _, _ = eosma_kernel(problem, lb, ub, X0, budget[B_ITERS], np.int64(1 << 62),
+                                      -np.inf, st, _EOSMA_PARAMS)
+        copy_vec(q, x)
+        clip_vec(q, lb, ub)
+        stats[NFEV] += ev
+        if _refine(frames, jtypes, lb, ub, targets, np.int64(-1), use_rot, tol,
+                   budget[B_LONG_STEPS], q, q_out, stats):
+            status = FROM_GLOBAL
+            break
+    _finish(frames, jtypes, lb, ub, targets, use_rot, tol, q_ref, null_gain, budget, status,
+            q_out, stats)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _finish(frames, jtypes, lb, ub, targets, use_rot, tol, q_ref, null_gain, budget, status,
+            q_out, stats):
+    """With a q_ref, walk a reached answer in the null space towards it; then fill stats."""
+    n = lb.shape[0]
     if status != NOT_REACHED and null_gain > 0.0 and q_ref.shape[0] == n:
         _, _, it = closest(frames, jtypes, q_out, lb, ub, targets, use_rot, tol, q_ref,
                            null_gain, 20 * budget[B_STEPS])
-        nfev += it
+        stats[NFEV] += it
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
     e = np.zeros(6)
     fk_jacobian(frames, jtypes, q_out, T, J)
     k = nearest(T, targets, use_rot)
@@ -214,13 +267,23 @@ def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, n
             T[r, c] = targets[0, r, c]
     euler_eq26(T, eb)
     stats[EQ30] = np.sqrt((ea[0] - eb[0]) ** 2 + (ea[1] - eb[1]) ** 2 + (ea[2] - eb[2]) ** 2)
-    stats[NFEV] = nfev
-    stats[ATTEMPTS] = attempts
     stats[STATUS] = status
     within = True
     for j in range(n):
         within = within and lb[j] <= q_out[j] <= ub[j]
     stats[WITHIN] = 1.0 if within else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def solve_one(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, null_gain,
+              root, index, budget, weights, q_out, stats):
+    """Both phases of one target (:func:`solve_local`, then :func:`solve_global` when it is
+    left pending), for compiled callers such as :func:`track`."""
+    solve_local(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named, null_gain,
+                root, index, budget, q_out, stats)
+    if stats[STATUS] == PENDING:
+        solve_global(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named,
+                     null_gain, root, index, budget, weights, q_out, stats)
 
 
 @njit(cache=True, error_model="numpy")
@@ -233,23 +296,34 @@ def _row(A, i):
 
 @njit(cache=True, error_model="numpy")
 def solve_many(frames, jtypes, lb, ub, targets, use_rot, tol, X0, Q_ref, named, null_gain,
-               root, first_index, budget, weights, Q, S):
-    """Targets (M, K, 3, 4) one after another; X0 / Q_ref have 0, 1 or M rows."""
+               root, first_index, budget, Q, S):
+    """:func:`solve_local` on targets (M, K, 3, 4) one after another; X0 / Q_ref have 0, 1
+    or M rows."""
     for i in range(targets.shape[0]):
-        solve_one(frames, jtypes, lb, ub, targets[i], use_rot, tol, _row(X0, i),
-                  _row(Q_ref, i), named, null_gain, root, first_index + i, budget, weights, Q[i],
-                  S[i])
+        solve_local(frames, jtypes, lb, ub, targets[i], use_rot, tol, _row(X0, i),
+                    _row(Q_ref, i), named, null_gain, root, first_index + i, budget, Q[i], S[i])
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
 def solve_many_parallel(frames, jtypes, lb, ub, targets, use_rot, tol, X0, Q_ref, named,
-                        null_gain, root, first_index, budget, weights, Q, S):
+                        null_gain, root, first_index, budget, Q, S):
     """:func:`solve_many` over all threads (numba's prange): the same answers, target by
     target, since each target's streams depend only on its index."""
     for i in prange(targets.shape[0]):
-        solve_one(frames, jtypes, lb, ub, targets[i], use_rot, tol, _row(X0, i),
-                  _row(Q_ref, i), named, null_gain, root, first_index + i, budget, weights, Q[i],
-                  S[i])
+        solve_local(frames, jtypes, lb, ub, targets[i], use_rot, tol, _row(X0, i),
+                    _row(Q_ref, i), named, null_gain, root, first_index + i, budget, Q[i], S[i])
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def solve_pending(frames, jtypes, lb, ub, targets, use_rot, tol, X0, Q_ref, named, null_gain,
+                  root, first_index, budget, weights, rows, Q, S):
+    """:func:`solve_global` on the targets ``rows`` (int64 indices) that the local phase left
+    pending, over all threads."""
+    for p in prange(rows.shape[0]):
+        i = rows[p]
+        solve_global(frames, jtypes, lb, ub, targets[i], use_rot, tol, _row(X0, i),
+                     _row(Q_ref, i), named, null_gain, root, first_index + i, budget, weights,
+                     Q[i], S[i])
 
 
 @njit(cache=True, error_model="numpy")

@@ -1,5 +1,7 @@
 """EOSMA-LM, eosma's default IK method (not the paper's): seed-first projected
-Levenberg–Marquardt with random restarts and an EOSMA global fallback, in one compiled call.
+Levenberg–Marquardt with random restarts and an EOSMA global fallback, in compiled code: a
+local phase and, only for a target it left pending, the EOSMA phase, compiled apart so that a
+first solve compiles no EOSMA (:mod:`eosma.ik._solver`).
 
 Order of attempts per target (:mod:`eosma.ik._solver`): ``x0``, then ``q_ref``, then
 ``LOCAL_STARTS`` starts in boxes of 0.05·2^k rad around them (only when one is given), the
@@ -204,15 +206,22 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     named = _named(chain) if global_phase else _named(chain)[:0]
     rows = _read_only(rows)
     budget = _budget(max_failures, global_phase)
-    if m == 1:  # solve_one itself, with the argument types solve_many gives it: a first solve
-        # compiles no solve_many (whose own compile re-optimizes all of solve_one's code)
-        _solver.solve_one(chain.frames, chain.joint_types, chain.lower, chain.upper, rows[0],
-                          use_rot, tol, _first_row(X0), _first_row(Q_ref), named, null_gain,
-                          root, first, budget, _solver.GLOBAL_WEIGHTS, Q[0], S[0])
+    args = (chain.frames, chain.joint_types, chain.lower, chain.upper)
+    if m == 1:  # solve_local itself, with the argument types solve_many gives it: a first
+        # solve compiles no solve_many (whose own compile re-optimizes all of solve_local's)
+        x0, q_ref = _first_row(X0), _first_row(Q_ref)
+        _solver.solve_local(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain, root,
+                            first, budget, Q[0], S[0])
+        if S[0, _solver.STATUS] == _solver.PENDING:
+            _solver.solve_global(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain,
+                                 root, first, budget, _solver.GLOBAL_WEIGHTS, Q[0], S[0])
         return Q, S
     kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
-    kernel(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol, X0,
-           Q_ref, named, null_gain, root, first, budget, _solver.GLOBAL_WEIGHTS, Q, S)
+    kernel(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root, first, budget, Q, S)
+    pending = np.flatnonzero(S[:, _solver.STATUS] == _solver.PENDING)
+    if pending.size:
+        _solver.solve_pending(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root,
+                              first, budget, _solver.GLOBAL_WEIGHTS, pending, Q, S)
     return Q, S
 
 
