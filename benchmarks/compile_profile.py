@@ -3,6 +3,7 @@
 Run it with an empty cache, or it measures loading instead of compiling:
 
     NUMBA_CACHE_DIR=$(mktemp -d) python benchmarks/compile_profile.py [--robot panda] [--top 25]
+    NUMBA_CACHE_DIR=$(mktemp -d) python benchmarks/compile_profile.py --demo
 
 For each compiled function it prints the CPU time of its own compile ("own": typing, lowering
 and LLVM work on its module, which holds a copy of every callee's code, optimized and emitted
@@ -16,12 +17,15 @@ forward-kinematics kernels that compiles are not counted.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import time
 
 import numpy as np
 from numba.core import event
 
 import eosma
+from eosma.cli import main as cli_main
 
 
 class CompileTimes(event.Listener):
@@ -51,6 +55,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="panda")
     parser.add_argument("--top", type=int, default=25)
+    parser.add_argument("--demo", action="store_true",
+                        help="profile `eosma demo` (its output hidden) instead of one solve")
     parser.add_argument("--signatures", action="store_true",
                         help="list the argument types of functions compiled more than once")
     args = parser.parse_args()
@@ -59,8 +65,13 @@ def main() -> None:
     times = CompileTimes()
     t0 = time.process_time()
     with event.install_listener("numba:compile", times):
-        eosma.solve_ik(arm, pose, seed=0)
-    print(f"first solve_ik on {args.robot}: {time.process_time() - t0:.2f} s CPU, "
+        if args.demo:
+            with contextlib.redirect_stdout(io.StringIO()):
+                cli_main(["demo"])
+        else:
+            eosma.solve_ik(arm, pose, seed=0)
+    what = "eosma demo" if args.demo else f"first solve_ik on {args.robot}"
+    print(f"{what}: {time.process_time() - t0:.2f} s CPU, "
           f"{sum(map(len, times.signatures.values()))} compiles")
     for name, own in sorted(times.own.items(), key=lambda kv: -kv[1])[:args.top]:
         print(f"{own:6.2f} own {times.incl[name]:6.2f} incl {len(times.signatures[name]):3d} n"

@@ -1,9 +1,10 @@
-"""Compiled core of eosma's default IK method (EOSMA-LM), in two compiled phases: the local
-phase (:func:`solve_local`, steps 1–4 up to the random starts) and the EOSMA phase
+"""Compiled core of eosma's default IK method (EOSMA-LM), in two compiled phases: the local phase
+(:func:`solve_local`, steps 1–4 up to the random starts) and the EOSMA phase
 (:func:`solve_global`, the rest of step 4), which runs only for targets the local phase left
-pending, about 2 in 10,000 random reachable poses. They are compiled apart so that a first
-solve compiles no EOSMA (half of the compile time, issue 11); between them Python only looks
-at the status column. :func:`solve_one` runs both for compiled callers (:func:`track`).
+pending (5 of 10,000 random reachable Panda poses, none of 10,000 on iiwa14 or paper7dof). They
+are compiled apart so that a first solve compiles no EOSMA (half of the compile time, issue
+11); between them Python only looks at the status column. :func:`solve_one` runs both for
+compiled callers (:func:`track`).
 
 Per target, in order (each attempt is a projected Levenberg–Marquardt run,
 :func:`eosma.ik.lm_kernels.converge`):
