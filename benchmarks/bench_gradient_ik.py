@@ -4,15 +4,18 @@ Toolbox for Python's C++ ``ik_LM`` and TRAC-IK, on 6-D poses, in one process (no
 Sections (``--sections``, default all):
 
 * ``race``: per robot, ``--poses`` random reachable poses (FK of uniform random joints inside
-  the limits). eosma ``solve_ik(chain, T, seed=s_i)``; ``ik_LM`` (``tol=1e-20``, ``slimit=100``,
-  ``ilimit=30``, ``joint_limits=True``) from a random q0; TRAC-IK ("Speed", ``eps=1e-9``, 5 ms)
-  from a random seed. Each solver is warmed up on one extra pose (eosma compiles on its first
-  call); then perf_counter around each Python call. Success, for all three by the same code
-  (``_peers.errors``, eosma's FK of the returned q): position < 1e-9 m AND geodesic rotation
-  < 1e-9 rad AND inside the limits. ``own ok``: each solver's own flag. Also ``q_ref``
-  closeness (200 poses, ``q_ref=q_true``: share with max|q - q_true| <= 1e-6) and tracking
-  (20 cases of 100 steps of 0.01·d, d in [-1, 1]^n with max|d| = 1, reflected at the limits;
-  each pose solved with ``q_ref`` = the previous answer: largest joint step, cases over 0.05).
+  the limits). eosma ``solve_ik(chain, T, seed=s_i)``; ``ik_LM`` (``tol=1e-20``,
+  ``slimit=100``, ``ilimit=30``, ``joint_limits=True``) from a random q0; TRAC-IK ("Speed",
+  ``eps=1e-9``, 5 ms) from a random seed. eosma's kernels are compiled first (``eosma
+  warmup``: its EOSMA phase, which only a hard pose runs, would otherwise compile inside a
+  timed call), and each solver is warmed up on one extra pose; then perf_counter around each
+  Python call. Success, for all three by the same code (``_peers.errors``, eosma's FK of the
+  returned q): position < 1e-9 m AND geodesic rotation < 1e-9 rad AND inside the limits. ``own
+  ok``: each solver's own flag. Also ``q_ref`` closeness (200 poses, ``q_ref=q_true``: share
+  with max|q - q_true| <= 1e-6) and tracking (20 cases of 100 steps of 0.01·d, d in [-1, 1]^n
+  with max|d| = 1, reflected at the limits; each pose solved with ``q_ref`` = the previous
+  answer: largest joint step, cases over 0.05, and of those, how many had no solution within
+  0.05 of the previous answer at that pose among 4400 found, :func:`nearest_solution`).
 * ``batch``: ``--batch-size`` Panda poses in one ``solve_ik_batch`` call (after a warm-up
   call on 10 poses): solves/s, success, and whether the first 1000 rows solved alone give
   bit-identical q.
@@ -126,8 +129,8 @@ def race_robot(name: str, n: int, rngs: dict) -> dict:
     close = [np.abs(eosma.solve_ik(chain, poses[i], seed=seeds[i], q_ref=q_true[i]).q
                     - q_true[i]).max() <= 1e-6 for i in range(m)]
     lo, hi = chain.lower, chain.upper
-    worst, over, ok, steps_total, fallback = 0.0, 0, 0, 0, 0  # tracking
-    for _ in range(20):
+    worst, over, ok, steps_total, fallback, forced = 0.0, 0, 0, 0, 0, 0  # tracking
+    for case in range(20):
         q = chain.random_q(rngs["track"])
         d = rngs["track"].uniform(-1.0, 1.0, chain.dof)
         d /= np.abs(d).max()
@@ -136,18 +139,39 @@ def race_robot(name: str, n: int, rngs: dict) -> dict:
             d[(q + 0.01 * d < lo) | (q + 0.01 * d > hi)] *= -1.0
             q = q + 0.01 * d
             path.append(q)
-        for T in chain.fk(np.array(path)):
+        for k, T in enumerate(chain.fk(np.array(path))):
             res = eosma.solve_ik(chain, T, q_ref=prev, seed=0)
-            case_max = max(case_max, float(np.abs(res.q - prev).max()))
+            step = float(np.abs(res.q - prev).max())
+            if step > case_max:
+                case_max, at = step, (k, T, prev)
             ok += bool(score(chain, [res.q], [T])[0])
             steps_total += 1
             fallback += res.found_from != "q_ref"
             prev = res.q
         worst = max(worst, case_max)
         over += case_max > 0.05
+        if case_max > 0.05:
+            forced += nearest_solution(chain, at[1], at[2], (case, at[0])) > 0.05
     return {"solvers": out, "q_ref_close": float(np.mean(close)), "q_ref_poses": m,
             "track_success": ok / steps_total, "track_max_step": worst,
-            "track_cases_over_0.05": over, "track_fallback_starts": fallback}
+            "track_cases_over_0.05": over, "track_fallback_starts": fallback,
+            "track_forced": forced}
+
+
+def nearest_solution(chain, T, prev, key) -> float:
+    """max|q − prev| of the nearest to ``prev`` of the solutions of T that 4000 random-start
+    solves and 400 solves from boxes of ±0.1 rad round ``prev`` find: over 0.05, the tracker
+    had no answer within 0.05 of its previous one (its earlier closest answers forced the
+    step). Seeds from ``key`` alone, apart from the tracking cases' stream."""
+    seq = np.random.SeedSequence(key)
+    free, near = seq.spawn(2)
+    x0 = np.clip(prev + np.random.default_rng(near).uniform(-0.1, 0.1, (400, chain.dof)),
+                 chain.lower, chain.upper)
+    found = [eosma.solve_ik_batch(chain, np.repeat(T[None], 4000, 0), seed=free),
+             eosma.solve_ik_batch(chain, np.repeat(T[None], 400, 0), x0=x0, seed=near,
+                                  max_failures=1)]
+    Q = np.vstack([b.q[b.success] for b in found])
+    return float(np.abs(Q - prev).max(axis=1).min()) if len(Q) else np.inf
 
 
 def race(args, kids) -> dict:
@@ -169,10 +193,11 @@ def race(args, kids) -> dict:
     table("q_ref closeness and tracking (eosma solve_ik with q_ref)",
           ["robot", r"q_ref = q_true: max\|q - q_true\| <= 1e-6", "tracking ok@1e-9",
            "tracking largest step (rad)", "cases > 0.05 rad (of 20)",
-           "answers not found from q_ref (of 2000)"],
+           "of them, no solution within 0.05 found", "answers not found from q_ref (of 2000)"],
           [[name, f"{r['q_ref_close']:.1%} of {r['q_ref_poses']}",
             f"{r['track_success']:.1%}", f"{r['track_max_step']:.4f}",
-            r["track_cases_over_0.05"], r["track_fallback_starts"]] for name, r in out.items()])
+            r["track_cases_over_0.05"], r["track_forced"], r["track_fallback_starts"]]
+           for name, r in out.items()])
     return out
 
 
@@ -291,6 +316,9 @@ def main() -> None:
     args = parser.parse_args()
     import roboticstoolbox
 
+    from eosma.warmup import warmup
+
+    warmup()  # as `eosma warmup`: every kernel of the default method, so no timed call compiles
     kids = np.random.SeedSequence(args.seed).spawn(8)
     report = {"args": vars(args), "roboticstoolbox": roboticstoolbox.__version__,
               "numpy": np.__version__}

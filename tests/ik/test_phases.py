@@ -71,3 +71,15 @@ def test_pending_rows_of_a_batch_get_their_own_streams():
         part = solve_ik_batch(chain, T[:stop], seed=5, max_failures=61)
         assert np.array_equal(part.q, whole.q[:stop])
         assert np.array_equal(part.nfev, whole.nfev[:stop])
+
+
+def test_warmup_compiles_every_kernel_of_the_default_method():
+    script = (
+        "from eosma.warmup import warmup\n"
+        "from eosma.ik import _solver\n"
+        "warmup()\n"
+        "print(*(len(k.signatures) for k in (_solver.solve_local, _solver.solve_many_parallel,"
+        " _solver.solve_global, _solver.solve_pending, _solver.track)))\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["1"] * 5

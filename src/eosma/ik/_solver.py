@@ -126,8 +126,9 @@ def _start(a, x0, q_ref, named, lb, ub, root, index, budget, st, q):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _local_budget(x0, q_ref, named, budget):
-    """(The budget with the local starts turned into random ones when there is no x0 or
-    q_ref to search around, the number of local attempts: seeds, local, named, random.)"""
+    """Returns (budget, n_local): the budget, its local starts turned into random ones when
+    there is no x0 or q_ref to search around, and the number of local-phase attempts (x0,
+    q_ref, local, named, random)."""
     n_seeds = (1 if x0.shape[0] > 0 else 0) + (1 if q_ref.shape[0] > 0 else 0)
     local_budget = np.empty_like(budget)
     copy_vec(local_budget, budget)
