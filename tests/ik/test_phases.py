@@ -2,6 +2,7 @@
 phase handing over to the EOSMA phase from Python gives exactly what one compiled call of
 both gives (:func:`eosma.ik._solver.solve_one`, which paths use)."""
 
+import os
 import subprocess
 import sys
 
@@ -35,6 +36,31 @@ def test_a_reachable_first_solve_compiles_no_eosma_phase():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == ["0", "0", "1", "0"]  # one target: solve_global alone, no batch kernel
+
+
+@pytest.mark.slow
+def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
+    """With an empty cache, a first solve without q_ref compiles neither EOSMA nor the
+    null-space walk (issue 11); one with q_ref compiles the walk, still no EOSMA."""
+    script = (
+        "import numpy as np, eosma\n"
+        "from numba.core import event\n"
+        "names = []\n"
+        "class L(event.Listener):\n"
+        "    def on_start(self, ev): names.append(ev.data['dispatcher'].py_func.__name__)\n"
+        "    def on_end(self, ev): pass\n"
+        "arm = eosma.get_robot('panda')\n"
+        "q = arm.random_q(np.random.default_rng(3))\n"
+        "T = arm.fk(q)\n"
+        "with event.install_listener('numba:compile', L()):\n"
+        "    assert eosma.solve_ik(arm, T, seed=1).success\n"
+        "    print(int('solve_local' in names), int('eosma_kernel' in names),"
+        " int('closest' in names))\n"
+        "    assert eosma.solve_ik(arm, T, seed=1, q_ref=q).success\n"
+        "    print(int('eosma_kernel' in names), int('closest' in names))\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
+    assert out.stdout.split() == ["1", "0", "0", "0", "1"]
 
 
 @pytest.mark.parametrize("robot", ["panda", "paper7dof"])

@@ -92,28 +92,35 @@ def _near(frames, jtypes, q, targets, use_rot, T, J):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _box(q, centre, width, st):
+    """q = centre + width·u, u uniform in [-1, 1]^n."""
+    for j in range(q.shape[0]):
+        q[j] = centre[j] + width * (2.0 * rand(st) - 1.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _start(a, x0, q_ref, named, lb, ub, root, index, budget, st, q):
     """Write the start of local attempt ``a`` into q: x0, q_ref, the local starts around
     them, the named configurations, the random starts. Returns its kind."""
     n = lb.shape[0]
     has_x0 = x0.shape[0] == n
-    has_ref = q_ref.shape[0] == n
     if has_x0:
         if a == 0:
             copy_vec(q, x0)
             return FROM_X0
         a -= 1
-    if has_ref:
+    if q_ref is not None and q_ref.shape[0] == n:  # dropped when q_ref is None (solve_local)
         if a == 0:
             copy_vec(q, q_ref)
             return FROM_Q_REF
         a -= 1
     attempt_stream(root, index, a, st)
     if a < budget[B_LOCAL]:  # near the warm start or q_ref: a box of 0.05·2^a rad
-        centre = x0 if has_x0 else q_ref
         width = 0.05 * 2.0 ** a
-        for j in range(n):
-            q[j] = centre[j] + width * (2.0 * rand(st) - 1.0)
+        if has_x0:
+            _box(q, x0, width, st)
+        elif q_ref is not None:
+            _box(q, q_ref, width, st)
         return FROM_LOCAL
     a -= budget[B_LOCAL]
     if a < named.shape[0]:
@@ -129,7 +136,9 @@ def _local_budget(x0, q_ref, named, budget):
     """Returns (budget, n_local): the budget, its local starts turned into random ones when
     there is no x0 or q_ref to search around, and the number of local-phase attempts (x0,
     q_ref, local, named, random)."""
-    n_seeds = (1 if x0.shape[0] > 0 else 0) + (1 if q_ref.shape[0] > 0 else 0)
+    n_seeds = 1 if x0.shape[0] > 0 else 0
+    if q_ref is not None and q_ref.shape[0] > 0:
+        n_seeds += 1
     local_budget = np.empty_like(budget)
     copy_vec(local_budget, budget)
     if n_seeds == 0:
@@ -162,8 +171,11 @@ def solve_local(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named,
 
     ``targets`` (K, 3, 4) is one pose (K = 1) or one position with the K rotations that all
     count (the four of an Eq. 26 triple); the nearest one is the goal at every step. ``x0``
-    and ``q_ref`` are (n,) or empty, ``named`` (C, n), ``budget`` the int64 record indexed by
-    ``B_*``. The best attempt is kept when none reaches ``tol``.
+    is (n,) or empty; ``q_ref`` (n,), empty or None: None gives a specialization that numba
+    compiles without the q_ref attempt and the null-space walk (``if q_ref is not None``
+    branches are dropped when it types q_ref as None), so a first solve without q_ref
+    compiles no walk. ``named`` is (C, n), ``budget`` the int64 record indexed by ``B_*``.
+    The best attempt is kept when none reaches ``tol``.
     """
     n = lb.shape[0]
     for r in range(3):
@@ -190,7 +202,8 @@ def solve_local(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named,
         kind = _start(a, x0, q_ref, named, lb, ub, root, index, local_budget, st, q)
         clip_vec(q, lb, ub)
         steps = budget[B_STEPS]
-        if kind == FROM_Q_REF and _near(frames, jtypes, q, targets, use_rot, T, J):
+        if q_ref is not None and kind == FROM_Q_REF \
+                and _near(frames, jtypes, q, targets, use_rot, T, J):
             steps = budget[B_LONG_STEPS]  # tracking: stay on q_ref's branch, not a fallback's
         aim = np.int64(-1)  # the nearest rotation at every step, or, for every second random
         r = a - n_first_random  # start of several rotations, one in turn
@@ -248,7 +261,8 @@ def _finish(frames, jtypes, lb, ub, targets, use_rot, tol, q_ref, null_gain, bud
             q_out, stats):
     """With a q_ref, walk a reached answer in the null space towards it; then fill stats."""
     n = lb.shape[0]
-    if status != NOT_REACHED and null_gain > 0.0 and q_ref.shape[0] == n:
+    if q_ref is not None and status != NOT_REACHED and null_gain > 0.0 \
+            and q_ref.shape[0] == n:
         _, _, it = closest(frames, jtypes, q_out, lb, ub, targets, use_rot, tol, q_ref,
                            null_gain, 20 * budget[B_STEPS])
         stats[NFEV] += it

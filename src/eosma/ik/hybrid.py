@@ -209,7 +209,7 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     args = (chain.frames, chain.joint_types, chain.lower, chain.upper)
     if m == 1:  # solve_local itself, with the argument types solve_many gives it: a first
         # solve compiles no solve_many (whose own compile re-optimizes all of solve_local's)
-        x0, q_ref = _first_row(X0), _first_row(Q_ref)
+        x0, q_ref = _first_row(X0), (_first_row(Q_ref) if Q_ref.size else None)
         _solver.solve_local(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain, root,
                             first, budget, Q[0], S[0])
         if S[0, _solver.STATUS] == _solver.PENDING:
