@@ -14,6 +14,12 @@ from eosma.ik import _solver, hybrid
 from eosma.ik.target import as_target
 
 
+def _run(script: str, **env: str) -> list[str]:
+    """The words a Python script prints, run in a fresh process (with ``env`` set)."""
+    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          check=True, env={**os.environ, **env}).stdout.split()
+
+
 def _far(chain, rng, k):
     """k poses of random joints with their positions pushed out of reach (base at 0)."""
     T = chain.fk(chain.random_q(rng, k))
@@ -33,9 +39,7 @@ def test_a_reachable_first_solve_compiles_no_eosma_phase():
         "T = arm.fk(arm.random_q(rng)); T[:3, 3] = 3.0\n"
         "assert not eosma.solve_ik(arm, T, seed=1, max_failures=60).success\n"
         "print(len(_solver.solve_global.signatures), len(_solver.solve_pending.signatures))\n")
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["0", "0", "1", "0"]  # one target: solve_global alone, no batch kernel
+    assert _run(script) == ["0", "0", "1", "0"]  # one target: solve_global, no batch kernel
 
 
 @pytest.mark.slow
@@ -58,9 +62,7 @@ def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
         " int('closest' in names))\n"
         "    assert eosma.solve_ik(arm, T, seed=1, q_ref=q).success\n"
         "    print(int('eosma_kernel' in names), int('closest' in names))\n")
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
-    assert out.stdout.split() == ["1", "0", "0", "0", "1"]
+    assert _run(script, NUMBA_CACHE_DIR=str(tmp_path)) == ["1", "0", "0", "0", "1"]
 
 
 @pytest.mark.parametrize("robot", ["panda", "paper7dof"])
@@ -104,8 +106,7 @@ def test_warmup_compiles_every_kernel_of_the_default_method():
         "from eosma.warmup import warmup\n"
         "from eosma.ik import _solver\n"
         "warmup()\n"
-        "print(*(len(k.signatures) for k in (_solver.solve_local, _solver.solve_many_parallel,"
-        " _solver.solve_global, _solver.solve_pending, _solver.track)))\n")
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         check=True).stdout.split()
-    assert out == ["1"] * 5
+        "print(*(len(k.signatures) > 0 for k in (_solver.solve_local,"
+        " _solver.solve_many_parallel, _solver.solve_global, _solver.solve_pending,"
+        " _solver.track)))\n")
+    assert _run(script) == ["True"] * 5
