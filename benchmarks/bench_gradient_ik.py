@@ -15,7 +15,8 @@ Sections (``--sections``, default all):
   with max|q - q_true| <= 1e-6) and tracking (20 cases of 100 steps of 0.01·d, d in [-1, 1]^n
   with max|d| = 1, reflected at the limits; each pose solved with ``q_ref`` = the previous
   answer: largest joint step, cases over 0.05, and of those, how many had no solution within
-  0.05 of the previous answer at that pose among 4400 found, :func:`nearest_solution`).
+  0.05 of the previous answer at that pose among 4400 found, :func:`nearest_solution`; and
+  the same walks solved as one ``solve_path`` from the start q, which sees the poses ahead).
 * ``batch``: ``--batch-size`` Panda poses in one ``solve_ik_batch`` call (after a warm-up
   call on 10 poses): solves/s, success, and whether the first 1000 rows solved alone give
   bit-identical q.
@@ -130,16 +131,19 @@ def race_robot(name: str, n: int, rngs: dict) -> dict:
                     - q_true[i]).max() <= 1e-6 for i in range(m)]
     lo, hi = chain.lower, chain.upper
     worst, over, ok, steps_total, fallback, forced = 0.0, 0, 0, 0, 0, 0  # tracking
+    path_over, path_worst = 0, 0.0  # the same walks as one solve_path (lookahead)
     for case in range(20):
         q = chain.random_q(rngs["track"])
         d = rngs["track"].uniform(-1.0, 1.0, chain.dof)
         d /= np.abs(d).max()
-        prev, case_max, path = q, 0.0, []  # the first pose's q_ref: the start q
+        start = prev = q  # the first pose's q_ref: the start q
+        case_max, path = 0.0, []
         for _ in range(100):
             d[(q + 0.01 * d < lo) | (q + 0.01 * d > hi)] *= -1.0
             q = q + 0.01 * d
             path.append(q)
-        for k, T in enumerate(chain.fk(np.array(path))):
+        walk = chain.fk(np.array(path))
+        for k, T in enumerate(walk):
             res = eosma.solve_ik(chain, T, q_ref=prev, seed=0)
             step = float(np.abs(res.q - prev).max())
             if step > case_max:
@@ -152,10 +156,14 @@ def race_robot(name: str, n: int, rngs: dict) -> dict:
         over += case_max > 0.05
         if case_max > 0.05:
             forced += nearest_solution(chain, at[1], at[2], (case, at[0])) > 0.05
+        whole = eosma.solve_path(chain, walk, q0=start, seed=0)
+        path_over += whole.max_step > 0.05
+        path_worst = max(path_worst, whole.max_step)
     return {"solvers": out, "q_ref_close": float(np.mean(close)), "q_ref_poses": m,
             "track_success": ok / steps_total, "track_max_step": worst,
             "track_cases_over_0.05": over, "track_fallback_starts": fallback,
-            "track_forced": forced}
+            "track_forced": forced, "track_path_over_0.05": path_over,
+            "track_path_max_step": path_worst}
 
 
 def nearest_solution(chain, T, prev, key) -> float:
@@ -193,10 +201,12 @@ def race(args, kids) -> dict:
     table("q_ref closeness and tracking (eosma solve_ik with q_ref)",
           ["robot", r"q_ref = q_true: max\|q - q_true\| <= 1e-6", "tracking ok@1e-9",
            "tracking largest step (rad)", "cases > 0.05 rad (of 20)",
-           "of them, no solution within 0.05 found", "answers not found from q_ref (of 2000)"],
+           "of them, no solution within 0.05 found", "answers not found from q_ref (of 2000)",
+           "as solve_path: cases > 0.05 rad", "as solve_path: largest step"],
           [[name, f"{r['q_ref_close']:.1%} of {r['q_ref_poses']}",
             f"{r['track_success']:.1%}", f"{r['track_max_step']:.4f}",
-            r["track_cases_over_0.05"], r["track_forced"], r["track_fallback_starts"]]
+            r["track_cases_over_0.05"], r["track_forced"], r["track_fallback_starts"],
+            r["track_path_over_0.05"], f"{r['track_path_max_step']:.4f}"]
            for name, r in out.items()])
     return out
 
