@@ -22,7 +22,8 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     ``method="EOSMA-LM"`` (the default, eosma's own, :mod:`eosma.ik.hybrid`) refines from
     ``x0``, then ``q_ref``, then starts around them, the robot's named configurations, random
     starts and short EOSMA runs, by projected damped least squares to ``tol`` (1e-9 m and
-    1e-9 rad) inside the joint limits, all in one compiled call. With ``q_ref`` the answer
+    1e-9 rad) inside the joint limits, in compiled code (the EOSMA runs only for a target the
+    local starts miss, compiled on first need). With ``q_ref`` the answer
     walks in the null space towards ``q_ref``: the closest solution the local search reaches
     (``q_ref`` itself when it already reaches the pose). Keywords: ``mode``, ``seed``,
     ``max_failures`` (fallback starts, 78), ``tol``, ``x0``, ``q_ref``, ``null_gain``,
