@@ -199,3 +199,24 @@ def test_a_slow_refinement_from_a_near_q_ref_stays_on_its_branch():
                 assert np.linalg.norm(res.q - prev) <= np.linalg.norm(lm - prev) + 1e-9
             prev = res.q
     assert slow >= 1  # the walk has such a pose (the first case has one at step 64)
+
+
+def test_smoothing_gives_the_same_path_on_any_number_of_threads():
+    """The sweeps' per-pose parts run over numba's threads; each pose's bases and projection
+    depend on that pose alone, so one thread and all threads give identical paths."""
+    import numba
+
+    chain = get_robot("iiwa14")
+    rng = np.random.default_rng(65)
+    Q = _sine_around_centre(chain, 300, rng)
+    T = chain.fk(Q)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = solve_path(chain, T, q0=Q[0], seed=0)
+    finally:
+        numba.set_num_threads(threads)
+    every = solve_path(chain, T, q0=Q[0], seed=0)
+    assert one.settings["smooth_sweeps"] > 0
+    assert np.array_equal(one.q, every.q)
+    assert np.array_equal(one.position_error, every.position_error)

@@ -14,7 +14,9 @@ N_k an orthonormal basis of the Jacobian's null space at q_k (n − 6 columns fo
 for a position), and the s_k solve the block-tridiagonal normal equations of the linearised E
 with damping λ·‖s‖² (block Thomas elimination, r×r blocks, r = n − m). Every moved q_k is then
 projected back onto its pose by :func:`~eosma.ik.lm_kernels.converge`; a sweep is kept when
-every pose is still reached and E fell (λ ÷ 3), else λ × 4. This is a local method: it spreads
+every pose is still reached and E fell (λ ÷ 3), else λ × 4. The per-pose parts of a sweep
+(the null bases, the projections) run over numba's threads; each depends on its pose alone,
+so the path is the same on any number of threads. This is a local method: it spreads
 a jump of the greedy path over the poses before and after it, but it cannot move the path to
 another branch.
 """
@@ -22,7 +24,7 @@ another branch.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from eosma._loops import copy_mat, copy_vec
 from eosma.ik.lm_kernels import converge, residual_set
@@ -235,6 +237,40 @@ def smooth_path(frames, jtypes, lb, ub, targets, use_rot, tol, Q, fixed, max_swe
     return kept, E0, E
 
 
+@njit(cache=True, error_model="numpy", parallel=True)
+def _bases(frames, jtypes, Q, fixed, m, Nb):
+    """Nb[k] ← the null basis at every free pose of Q, over all threads; False when one pose
+    is singular."""
+    K, n = Q.shape
+    good = np.ones(K, dtype=np.bool_)
+    for k in prange(K):
+        if not fixed[k]:
+            T = np.empty((3, 4))
+            J = np.empty((6, n))
+            A = np.empty((m, m))
+            L = np.empty((m, m))
+            P = np.empty((n, n))
+            fk_jacobian(frames, jtypes, Q[k], T, J)
+            good[k] = null_basis(J, m, Nb[k], A, L, P)
+    return good.all()
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def _project(frames, jtypes, lb, ub, targets, use_rot, tol, Q, X, fixed, trial):
+    """trial ← Q + X clipped into the limits, every free pose projected back onto its target
+    by :func:`~eosma.ik.lm_kernels.converge`, over all threads; whether all reached tol."""
+    K, n = Q.shape
+    reached = np.ones(K, dtype=np.bool_)
+    for k in prange(K):
+        for j in range(n):
+            trial[k, j] = min(max(Q[k, j] + X[k, j], lb[j]), ub[j])
+        if not fixed[k]:
+            pos, ang, _ = converge(frames, jtypes, trial[k], lb, ub, targets[k], np.int64(-1),
+                                   use_rot, tol, np.int64(_CONVERGE_STEPS))
+            reached[k] = pos <= tol and ang <= tol
+    return reached.all()
+
+
 @njit(cache=True, error_model="numpy")
 def _smooth(frames, jtypes, lb, ub, targets, use_rot, tol, Q, fixed, max_sweeps):
     """The sweeps of :func:`smooth_path`."""
@@ -244,11 +280,6 @@ def _smooth(frames, jtypes, lb, ub, targets, use_rot, tol, Q, fixed, max_sweeps)
     E0 = path_energy(Q, fixed)
     if r <= 0 or K < 2:
         return 0, E0, E0
-    T = np.empty((3, 4))
-    J = np.empty((6, n))
-    A = np.empty((m, m))
-    L = np.empty((m, m))
-    P = np.empty((n, n))
     Nb = np.zeros((K, n, r))
     X = np.zeros((K, n))
     trial = np.empty((K, n))
@@ -258,24 +289,11 @@ def _smooth(frames, jtypes, lb, ub, targets, use_rot, tol, Q, fixed, max_sweeps)
     bases = False
     for _ in range(max_sweeps):
         if not bases:
-            for k in range(K):
-                if not fixed[k]:
-                    fk_jacobian(frames, jtypes, Q[k], T, J)
-                    if not null_basis(J, m, Nb[k], A, L, P):
-                        return kept, E0, E  # a singular pose: leave the path as it is
+            if not _bases(frames, jtypes, Q, fixed, m, Nb):
+                return kept, E0, E  # a singular pose: leave the path as it is
             bases = True
-        ok = _sweep_step(Q, Nb, fixed, lam, X)
-        if ok:
-            for k in range(K):
-                for j in range(n):
-                    trial[k, j] = min(max(Q[k, j] + X[k, j], lb[j]), ub[j])
-                if not fixed[k]:
-                    pos, ang, _ = converge(frames, jtypes, trial[k], lb, ub, targets[k],
-                                           np.int64(-1), use_rot, tol,
-                                           np.int64(_CONVERGE_STEPS))
-                    if not (pos <= tol and ang <= tol):
-                        ok = False
-                        break
+        ok = _sweep_step(Q, Nb, fixed, lam, X) and _project(
+            frames, jtypes, lb, ub, targets, use_rot, tol, Q, X, fixed, trial)
         E_new = path_energy(trial, fixed) if ok else np.inf
         if E_new < E:
             copy_mat(Q, trial)
