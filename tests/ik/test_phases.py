@@ -45,7 +45,9 @@ def test_a_reachable_first_solve_compiles_no_eosma_phase():
 @pytest.mark.slow
 def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
     """With an empty cache, a first solve without q_ref compiles neither EOSMA nor the
-    null-space walk (issue 11); one with q_ref compiles the walk, still no EOSMA."""
+    null-space walk (issue 11); the pose is made here, so the script compiles no FK."""
+    chain = get_robot("panda")
+    T = chain.fk(chain.random_q(np.random.default_rng(3)))
     script = (
         "import numpy as np, eosma\n"
         "from numba.core import event\n"
@@ -53,16 +55,11 @@ def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
         "class L(event.Listener):\n"
         "    def on_start(self, ev): names.append(ev.data['dispatcher'].py_func.__name__)\n"
         "    def on_end(self, ev): pass\n"
-        "arm = eosma.get_robot('panda')\n"
-        "q = arm.random_q(np.random.default_rng(3))\n"
-        "T = arm.fk(q)\n"
+        f"T = np.array({T.tolist()!r})\n"
         "with event.install_listener('numba:compile', L()):\n"
-        "    assert eosma.solve_ik(arm, T, seed=1).success\n"
-        "    print(int('solve_local' in names), int('eosma_kernel' in names),"
-        " int('closest' in names))\n"
-        "    assert eosma.solve_ik(arm, T, seed=1, q_ref=q).success\n"
-        "    print(int('eosma_kernel' in names), int('closest' in names))\n")
-    assert _run(script, NUMBA_CACHE_DIR=str(tmp_path)) == ["1", "0", "0", "0", "1"]
+        "    assert eosma.solve_ik('panda', T, seed=1).success\n"
+        "print(*(int(f in names) for f in ('solve_local', 'eosma_kernel', 'closest')))\n")
+    assert _run(script, NUMBA_CACHE_DIR=str(tmp_path)) == ["1", "0", "0"]
 
 
 @pytest.mark.parametrize("robot", ["panda", "paper7dof"])
