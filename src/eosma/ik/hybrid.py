@@ -226,7 +226,8 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
 
 
 def _first_row(A: np.ndarray) -> np.ndarray:
-    """What :func:`eosma.ik._solver._row` gives solve_one for target 0 of (0 or 1, n) rows."""
+    """What :func:`eosma.ik._solver._row` gives solve_local for target 0 of (0 or 1, n)
+    rows."""
     return A[0] if A.shape[0] == 1 else A.ravel()[:0]
 
 

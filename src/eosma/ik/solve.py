@@ -23,9 +23,9 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     ``x0``, then ``q_ref``, then starts around them, the robot's named configurations, random
     starts and short EOSMA runs, by projected damped least squares to ``tol`` (1e-9 m and
     1e-9 rad) inside the joint limits, in compiled code (the EOSMA runs only for a target the
-    local starts miss, compiled on first need). With ``q_ref`` the answer
-    walks in the null space towards ``q_ref``: the closest solution the local search reaches
-    (``q_ref`` itself when it already reaches the pose). Keywords: ``mode``, ``seed``,
+    local starts miss, compiled on first need). With ``q_ref`` the answer walks in the null
+    space towards ``q_ref``: the closest solution the local search reaches (``q_ref`` itself
+    when it already reaches the pose). Keywords: ``mode``, ``seed``,
     ``max_failures`` (fallback starts, 78), ``tol``, ``x0``, ``q_ref``, ``null_gain``,
     ``metric`` (geodesic only).
 
@@ -70,9 +70,9 @@ def solve_path(robot: str | Chain, poses, *, q0, tol: float | None = None,
     previous answer (the first from ``q0``), so the closest branch is followed; then, with
     ``smooth``, where that greedy pass has a step over twice its median step, the path's total
     squared joint motion is minimised with every pose kept, which spreads its jumps over the
-    poses around them. Every discontinuity (a
-    joint step over ``max_step`` rad, a pose reached only by leaving the branch, a pose not
-    reached) is listed in ``discontinuities`` with its index and reason."""
+    poses around them. Every discontinuity (a joint step over ``max_step`` rad, a pose
+    reached only by leaving the branch, a pose not reached) is listed in ``discontinuities``
+    with its index and reason."""
     return hybrid.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
                              mode=mode, seed=seed, max_failures=max_failures,
                              null_gain=null_gain, smooth=smooth)
