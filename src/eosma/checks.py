@@ -66,10 +66,13 @@ class Param:
     def check(self, value: Any, what: str) -> int | float:
         """``value`` as an int (integer domain) or float; a TypeError unless it is a real
         number, a ValueError naming ``what``, the domain and the value unless it lies in it."""
-        if isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
+        if type(value) is float or type(value) is int:  # the common case, without ABC checks
+            v = value
+        elif isinstance(value, bool | np.bool_) or not isinstance(value, numbers.Real):
             raise TypeError(f"{what} must be a real number, got {_show(value)} "
                             f"({type(value).__name__})")
-        v = float(value) if not isinstance(value, numbers.Integral) else int(value)
+        else:
+            v = float(value) if not isinstance(value, numbers.Integral) else int(value)
         inside = not (isinstance(v, float) and math.isnan(v)) and (
             (v > self.low if self.low_open else v >= self.low)
             and (v < self.high if self.high_open else v <= self.high))

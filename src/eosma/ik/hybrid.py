@@ -313,8 +313,8 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
                 global_phase=global_phase)
     kernel_time = time.perf_counter() - t0
     q, stats = Q[0], S[0]
-    success = bool(_success(stats, tol, use_rot))
     pos, ang = float(stats[_solver.POS]), float(stats[_solver.ROT])
+    success = pos <= tol and (ang <= tol or not use_rot)  # _success, for one row
     attempts = int(stats[_solver.ATTEMPTS])
     return IKResult(
         q=q, success=success, reason=_reason(chain, stats, rows[0, 0, :, 3], tol, use_rot),
