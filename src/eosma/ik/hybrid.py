@@ -57,7 +57,7 @@ import numpy as np
 from eosma.checks import Param, real_array
 from eosma.ik import _solver
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
-from eosma.ik.target import as_pose_rows, as_target, pose_matrix_problem
+from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
 from eosma.kinematics import Chain
 
 NAME = "EOSMA-LM"
@@ -250,12 +250,8 @@ def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: f
         return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
     pos, ang = stats[_solver.POS], stats[_solver.ROT]
     errors = f"errors {pos:.3g} m, {ang:.3g} rad" if use_rot else f"position error {pos:.3g} m"
-    reason = f"{errors} not within {tol:g} after {int(stats[_solver.ATTEMPTS])} attempts"
-    distance = float(np.linalg.norm(target_position - chain.frames[0, :, 3]))
-    if distance > chain.reach:
-        reason += (f"; the target is {distance:.3f} m from the base, beyond the arm's reach of "
-                   f"at most {chain.reach:.3f} m")
-    return reason
+    return (f"{errors} not within {tol:g} after {int(stats[_solver.ATTEMPTS])} attempts"
+            + beyond_reach(chain, target_position))
 
 
 def _pose_row(target) -> tuple[np.ndarray, bool]:
@@ -412,6 +408,9 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
     rows, has_rotation, bad = as_pose_rows(poses)
     use_rot = _mode(mode, has_rotation)
     max_failures = _failures(max_failures, rows, use_rot)
+    if q0 is None:
+        raise ValueError(f"q0 must be the {chain.dof} joint angles (rad) the path starts from, "
+                         "got None")
     start = joint_rows(chain, q0, "q0")[0]
     root, seed_value = root_words(seed)
     k = rows.shape[0]

@@ -11,7 +11,7 @@ import numpy as np
 
 from eosma.checks import Param
 from eosma.ik.result import IKResult
-from eosma.ik.target import as_target, ik_problem
+from eosma.ik.target import as_target, beyond_reach, distance, ik_problem
 from eosma.kinematics import Chain, euler_eq26, rotation_error
 from eosma.optim import OptimizeResult, get_algorithm, minimize
 from eosma.paper import MAX_FAILURES, PRESETS, SUCCESS_THRESHOLD, TABLE3
@@ -114,7 +114,7 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
             break
 
     T = chain.fk(best.x)
-    position_error = float(np.linalg.norm(T[:3, 3] - tgt.position))
+    position_error = distance(T[:3, 3], tgt.position)
     orientation_error = (None if mode == "position" or tgt.euler is None
                          else float(np.linalg.norm(euler_eq26(T) - tgt.euler)))
     reached = None
@@ -129,10 +129,7 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
     else:
         reason = (f"best fitness {best.fun:.3g} is not below {success_threshold:g} after "
                   f"{len(run_fitness)} runs")
-        distance = float(np.linalg.norm(tgt.position - chain.frames[0, :, 3]))
-        if distance > chain.reach:
-            reason += (f"; the target is {distance:.3f} m from the base, beyond the arm's reach "
-                       f"of at most {chain.reach:.3f} m")
+        reason += beyond_reach(chain, tgt.position)
     return IKResult(
         q=best.x, success=success, reason=reason, position_error=position_error,
         orientation_error=orientation_error, rotation_error=rot_err, fitness=best.fun,

@@ -4,6 +4,7 @@ objectives (:mod:`eosma.objectives.ik`) and the solver take."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +54,26 @@ def _finite(values: np.ndarray, what: str) -> np.ndarray:
     if not np.all(np.isfinite(values)):
         raise ValueError(f"{what} contains NaN or inf")
     return values
+
+
+def distance(a, b) -> float:
+    """‖a − b‖ as NumPy's norm gives it, and for vectors so large that its squares overflow,
+    by ``math.hypot`` (so a target 1e200 m away is 1e200 m away, not inf, and warns nothing)."""
+    with np.errstate(over="ignore"):
+        d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+        value = float(np.linalg.norm(d))
+    return value if math.isfinite(value) or not np.isfinite(d).all() else math.hypot(*d)
+
+
+def beyond_reach(chain: Chain, position: np.ndarray) -> str:
+    """The note for a failed solve whose target position is out of the arm's reach, else
+    ''."""
+    far = distance(position, chain.frames[0, :, 3])
+    if not far > chain.reach:  # within reach, or NaN
+        return ""
+    shown = f"{far:.3f}" if far < 1e6 else f"{far:.3g}"
+    return (f"; the target is {shown} m from the base, beyond the arm's reach of at most "
+            f"{chain.reach:.3f} m")
 
 
 def pose_matrix_problem(T: np.ndarray) -> str | None:

@@ -1,0 +1,268 @@
+"""Generated calls of the Python IK API (``solve_ik``, ``solve_ik_batch``, ``solve_path``,
+``straight_line``, ``Pose``) with any mix of good and bad arguments: wrong types, shapes and
+lengths, NaN and inf, huge and tiny numbers, degrees for radians, unknown names. Every call
+either returns a result that keeps its promises (success means the errors are within ``tol``
+by an independent FK and the joints inside the limits; a failed row has a reason) or raises a
+TypeError or ValueError with a message, within a time limit, and warns nothing. The default
+profile runs a fixed set; HYPOTHESIS_PROFILE=long a longer random search."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+import eosma
+from eosma import Pose, get_robot, solve_ik, solve_ik_batch, solve_path, straight_line
+from tests.cli.harness import time_limit
+
+ROBOTS = ("panda", "iiwa14", "paper7dof")
+SECONDS = 60.0
+
+
+def fuzz(examples: int):
+    return settings(max_examples=max(examples, settings.default.max_examples), deadline=None,
+                    suppress_health_check=list(HealthCheck))
+
+
+JUNK = [None, True, "abc", "", b"\xff", 1 + 2j, {}, {"x": 1}, object(), [[]], [None],
+        ["1", "2", "3"], np.array(["a"]), np.array([1 + 1j]), np.zeros(0), np.float64("nan")]
+REAL = st.one_of(st.floats(-4, 4), st.floats(-720, 720), st.floats(allow_nan=True),
+                 st.sampled_from([0.0, -0.0, 1e308, -1e308, 5e-324, math.inf, -math.inf,
+                                  math.nan, 90.0, 180.0]),
+                 st.integers(-10, 10))
+
+
+def vectors(n: int | None = None) -> st.SearchStrategy:
+    """A list of reals (length n, or any), as a list, a float array or an int array."""
+    lengths = st.just(n) if n is not None else st.integers(0, 9)
+    lists = lengths.flatmap(lambda k: st.lists(REAL, min_size=k, max_size=k))
+    return st.one_of(lists, lists.map(lambda v: np.array(v, dtype=float)),
+                     lists.map(lambda v: np.clip(np.nan_to_num(np.array(v, dtype=float)), -9, 9)
+                                     .astype(np.int64)))
+
+
+def _reachable(chain, data) -> np.ndarray:
+    return chain.fk(chain.random_q(np.random.default_rng(data.draw(st.integers(0, 2**32)))))
+
+
+def targets(chain, data) -> object:
+    """A target: reachable (4×4, 6 Eq. 26 numbers, 3 numbers, a Pose), perturbed, or junk."""
+    T = _reachable(chain, data)
+    choice = data.draw(st.integers(0, 9))
+    if choice == 0:
+        return T
+    if choice == 1:
+        return list(T[:3, 3])
+    if choice == 2:
+        return np.r_[T[:3, 3], eosma.kinematics.euler_eq26(T)]
+    if choice == 3:
+        return Pose.from_matrix(T)
+    if choice == 4:  # a matrix with junk in one entry
+        bad = T.copy()
+        bad[data.draw(st.integers(0, 3)), data.draw(st.integers(0, 3))] = data.draw(REAL)
+        return bad
+    if choice == 5:  # far out of reach
+        far = T.copy()
+        far[:3, 3] *= data.draw(st.sampled_from([3.0, 100.0, 1e9]))
+        return far
+    if choice == 6:
+        return data.draw(st.sampled_from(JUNK))
+    if choice == 7:  # degrees where radians belong
+        return np.r_[T[:3, 3], data.draw(st.lists(st.floats(-180, 180), min_size=3,
+                                                   max_size=3))]
+    return data.draw(vectors())
+
+
+def joints(chain, data) -> object:
+    """x0 / q_ref / q0: None, a valid q, a q with a junk entry, a wrong length, junk."""
+    choice = data.draw(st.integers(0, 5))
+    if choice == 0:
+        return None
+    q = chain.random_q(np.random.default_rng(data.draw(st.integers(0, 2**32))))
+    if choice == 1:
+        return q
+    if choice == 2:
+        q[data.draw(st.integers(0, chain.dof - 1))] = data.draw(REAL)
+        return q
+    if choice == 3:
+        return data.draw(vectors(data.draw(st.sampled_from([chain.dof - 1, chain.dof + 1, 0]))))
+    if choice == 4:
+        return np.rad2deg(q)  # degrees for radians
+    return data.draw(st.sampled_from(JUNK))
+
+
+def keywords(data, chain) -> dict:
+    """A random subset of the default method's keywords, each valid or not."""
+    pool = {
+        "seed": st.one_of(st.integers(0, 2**130), st.integers(-5, -1), st.floats(0, 9),
+                          st.sampled_from(["1", None, True, np.int64(7),
+                                           np.random.default_rng(1),
+                                           np.random.SeedSequence(3)])),
+        "tol": st.one_of(st.sampled_from([1e-9, 1e-6, 1e-12, 0.0, -1e-9, math.nan, math.inf,
+                                          1.0, 1e-300, "1e-9", None, True]), st.floats()),
+        "max_failures": st.sampled_from([1, 2, 5, 0, -1, 1.5, 10**7, "3", None, True]),
+        "mode": st.sampled_from([None, "pose", "position", "Pose", "bogus", 3]),
+        "null_gain": st.sampled_from([0.0, 0.1, 1.0, -0.1, 2.0, math.nan, "0.1"]),
+        "x0": st.just(None), "q_ref": st.just(None),
+    }
+    chosen = data.draw(st.sets(st.sampled_from(sorted(pool)), max_size=4))
+    out = {name: data.draw(pool[name]) for name in chosen}
+    for name in ("x0", "q_ref"):
+        if name in out:
+            out[name] = joints(chain, data)
+    return out
+
+
+def _within(chain, q, T, tol) -> None:
+    """q reaches T within tol (by FK) inside the limits."""
+    assert np.all(q >= chain.lower) and np.all(q <= chain.upper)
+    got = chain.fk(q)
+    assert np.linalg.norm(got[:3, 3] - T[:3, 3]) <= tol * 1.01 + 1e-15
+
+
+def _call(fn, *args, **kw):
+    """fn(*args, **kw) under the contract: a result, or TypeError / ValueError with a message;
+    no warning; within the time limit. Returns the result or None."""
+    with warnings.catch_warnings(record=True) as caught, time_limit(SECONDS):
+        warnings.simplefilter("always")
+        try:
+            result = fn(*args, **kw)
+            event(f"{fn.__name__}: returned")
+        except (TypeError, ValueError) as exc:
+            assert str(exc).strip(), f"{type(exc).__name__} without a message"
+            event(f"{fn.__name__}: {type(exc).__name__}")
+            result = None
+    assert not caught, [f"{w.category.__name__}: {w.message}" for w in caught]
+    return result
+
+
+@fuzz(150)
+@given(data=st.data())
+def test_fuzz_solve_ik(data):
+    chain = get_robot(data.draw(st.sampled_from(ROBOTS)))
+    target = targets(chain, data)
+    kw = keywords(data, chain)
+    res = _call(solve_ik, chain, target, **kw)
+    if res is None:
+        return
+    assert res.q.shape == (chain.dof,) and res.reason
+    assert res.time_s >= res.kernel_time_s >= 0
+    if res.success:
+        tol = kw.get("tol") or 1e-9
+        assert res.position_error <= tol and res.within_limits
+        T = np.asarray(target.matrix() if isinstance(target, Pose) else target, dtype=float)
+        if T.shape == (4, 4):
+            _within(chain, res.q, T, tol)
+
+
+@fuzz(60)
+@given(data=st.data())
+def test_fuzz_solve_ik_batch(data):
+    chain = get_robot(data.draw(st.sampled_from(ROBOTS)))
+    m = data.draw(st.integers(0, 6))
+    kind = data.draw(st.sampled_from(["matrix", "six", "three", "junk"]))
+    rows = []
+    for _ in range(m):
+        T = _reachable(chain, data)
+        row = {"matrix": T, "six": np.r_[T[:3, 3], eosma.kinematics.euler_eq26(T)],
+               "three": T[:3, 3], "junk": None}[kind]
+        if kind != "junk" and data.draw(st.integers(0, 3)) == 0:  # one bad row
+            row = row.copy()
+            row.flat[data.draw(st.integers(0, row.size - 1))] = data.draw(REAL)
+        rows.append(row)
+    batch = np.array(rows) if kind != "junk" else data.draw(st.one_of(
+        st.sampled_from(JUNK), vectors(), st.just(np.zeros((m, 5)))))
+    kw = keywords(data, chain)
+    for name in ("x0", "q_ref"):  # per-row forms too
+        if kw.get(name) is not None and data.draw(st.booleans()):
+            kw[name] = np.tile(np.asarray(kw[name], dtype=object), (max(m, 1), 1))
+    res = _call(solve_ik_batch, chain, batch, **kw)
+    if res is None:
+        return
+    assert res.q.shape == (len(batch), chain.dof)
+    for i in range(len(batch)):
+        if res.success[i]:
+            assert res.position_error[i] <= (kw.get("tol") or 1e-9)
+            assert np.all(res.q[i] >= chain.lower) and np.all(res.q[i] <= chain.upper)
+        else:
+            assert res.reason[i]
+
+
+@fuzz(40)
+@given(data=st.data())
+def test_fuzz_solve_path_and_straight_line(data):
+    chain = get_robot(data.draw(st.sampled_from(ROBOTS)))
+    a, b = targets(chain, data), targets(chain, data)
+    steps = data.draw(st.sampled_from([2, 3, 10, 1, 0, -3, 2.5, "5", True, 10**8]))
+    poses = _call(straight_line, a, b, steps)
+    if poses is None:  # a short joint-space line's poses (some rows spoiled), or junk
+        k = data.draw(st.integers(1, 12))
+        q = chain.random_q(np.random.default_rng(data.draw(st.integers(0, 2**32))))
+        poses = chain.fk(q + np.linspace(0.0, 0.2, k)[:, None])
+        for _ in range(data.draw(st.integers(0, 2))):
+            poses[data.draw(st.integers(0, k - 1)), data.draw(st.integers(0, 3)),
+                  data.draw(st.integers(0, 3))] = data.draw(REAL)
+        poses = data.draw(st.sampled_from([poses, poses[:, :3, 3], np.zeros((3, 4, 4)),
+                                           *JUNK[:4]]))
+    q0 = joints(chain, data)
+    max_step = data.draw(st.sampled_from([None, 0.1, 0.0, -1.0, math.nan, "0.1"]))
+    res = _call(solve_path, chain, poses, q0=q0, max_step=max_step,
+                smooth=data.draw(st.sampled_from([True, False, "yes"])))
+    if res is None:
+        return
+    assert res.q.shape == (len(poses), chain.dof)
+    flagged = {d.index for d in res.discontinuities}
+    assert all(i in flagged for i in np.flatnonzero(~res.success))
+
+
+@fuzz(60)
+@given(data=st.data())
+def test_fuzz_pose_constructors(data):
+    position = data.draw(st.one_of(vectors(3), vectors(), st.sampled_from(JUNK)))
+    which = data.draw(st.sampled_from(["quaternion", "rpy", "euler", "matrix"]))
+    if which == "quaternion":
+        pose = _call(Pose.from_quaternion, position, data.draw(st.one_of(vectors(4),
+                                                                          vectors())))
+    elif which == "rpy":
+        pose = _call(Pose.from_rpy, position, data.draw(vectors(3)),
+                     degrees=data.draw(st.booleans()))
+    elif which == "euler":
+        seq = data.draw(st.sampled_from(["xyz", "ZYX", "zxz", "abc", "", "XYZX", 5]))
+        pose = _call(Pose.from_euler, position, seq, data.draw(vectors(3)),
+                     degrees=data.draw(st.booleans()))
+    else:
+        pose = _call(Pose.from_matrix, data.draw(st.one_of(
+            st.sampled_from(JUNK), st.just(np.eye(4)), vectors(16).map(
+                lambda v: np.reshape(np.asarray(v, dtype=float), (4, 4))))))
+    if pose is not None:
+        T = pose.matrix()
+        assert T.shape == (4, 4) and np.isfinite(T).all()
+        assert np.allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["bogus", "", "PANDA ", None, 3])
+def test_unknown_robots_and_methods_are_clear_errors(name):
+    with pytest.raises((TypeError, ValueError), match=r"."):
+        solve_ik(name, [0.4, 0.1, 0.5])
+    with pytest.raises((TypeError, ValueError), match=r"."):
+        solve_ik("panda", [0.4, 0.1, 0.5], method=name)
+
+
+def test_a_path_without_q0_and_a_target_1e200_m_away_are_clear():
+    """Two cases the fuzzing found: q0=None raised IndexError from inside solve_path, and a
+    distance whose squares overflow warned and was reported as inf."""
+    chain = get_robot("panda")
+    poses = chain.fk(chain.random_q(np.random.default_rng(0), 3))
+    with pytest.raises(ValueError, match="q0 must be the 7 joint angles"):
+        solve_path(chain, poses, q0=None)
+    far = poses[0].copy()
+    far[0, 3] = 1e200
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = solve_ik(chain, far, max_failures=2)
+    assert not res.success and "the target is 1e+200 m from the base, beyond" in res.reason
