@@ -266,3 +266,93 @@ def test_a_path_without_q0_and_a_target_1e200_m_away_are_clear():
         warnings.simplefilter("error")
         res = solve_ik(chain, far, max_failures=2)
     assert not res.success and "the target is 1e+200 m from the base, beyond" in res.reason
+
+
+PAPER_METHODS = ("EOSMA", "DE", "PSO", "CMA-ES", "L-SHADE", "SMA", "EO", "eosma", "BOGUS")
+
+
+@fuzz(60)
+@given(data=st.data())
+def test_fuzz_paper_methods(data):
+    """The paper's rule with any algorithm and its keywords (small budgets always: the
+    iterations and the runs are drawn from small or bad values)."""
+    chain = get_robot(data.draw(st.sampled_from(ROBOTS)))
+    target = targets(chain, data)
+    kw = {"method": data.draw(st.sampled_from(PAPER_METHODS)),
+          "max_iter": data.draw(st.sampled_from([2, 5, 3, 4, 0, -1, 1.5, "3", True])),
+          "max_failures": data.draw(st.sampled_from([1, 2, 3, 1, 0, -1, 11, 2.5]))}
+    pool = {"pop_size": st.sampled_from([10, 20, 30, 12, 3, 1, 0, -5, 2.5, "10", 10**7]),
+            "metric": st.sampled_from([None, "euler", "geodesic", "bogus"]),
+            "w1": REAL, "w2": REAL, "penalty": st.sampled_from([1e-15, 0.0, -1.0, math.nan]),
+            "success_threshold": st.sampled_from([1e-6, 0.0, -1.0, math.nan, 1e9]),
+            "target_fitness": st.sampled_from([None, 0.0, -math.inf, math.nan, "x"]),
+            "max_nfev": st.sampled_from([50, 1, 0, -1, 10**12]),
+            "seed": st.sampled_from([0, 7, -1, 2**70, "s", None]),
+            "mode": st.sampled_from(["pose", "position", "bogus"]),
+            "z": REAL, "q_ref": st.just(None), "x0": st.just(None)}
+    for name in data.draw(st.sets(st.sampled_from(sorted(pool)), max_size=2)):
+        kw[name] = joints(chain, data) if name in ("q_ref", "x0") else data.draw(pool[name])
+    res = _call(solve_ik, chain, target, **kw)
+    if res is None:
+        return
+    assert res.q.shape == (chain.dof,) and res.reason
+    assert np.all(res.q >= chain.lower) and np.all(res.q <= chain.upper)
+    assert 1 <= len(res.run_fitness) <= max(kw["max_failures"], 1)
+
+
+OBJECTIVES = {  # the good ones never overflow, even inside huge bounds
+    "max-norm": lambda X: np.abs(X).max(axis=1),
+    "list": lambda X: [float(np.abs(x).max()) for x in X],
+    "ints": lambda X: np.arange(len(X)),
+    "nan": lambda X: np.full(len(X), np.nan),
+    "-inf": lambda X: np.full(len(X), -np.inf),
+    "2-D": lambda X: np.abs(X).max(axis=1)[:, None],
+    "wrong count": lambda X: np.zeros(len(X) + 1),
+    "strings": lambda X: ["a"] * len(X),
+    "complex": lambda X: X[:, 0] * 1j,
+    "bool": lambda X: X[:, 0] > 0,
+    "None": lambda X: None,
+}
+
+
+class UserError(Exception):
+    """What a user's objective raises: it must reach the caller unchanged."""
+
+
+def _raises(X):
+    raise UserError("the user's own error")
+
+
+@fuzz(60)
+@given(data=st.data())
+def test_fuzz_minimize_with_python_objectives(data):
+    """minimize on a Python callable that returns anything, with any bounds: a result whose
+    x lies within the bounds, or a TypeError / ValueError, or the callable's own exception."""
+    from eosma import Problem, minimize
+
+    name = data.draw(st.sampled_from([*OBJECTIVES, "raises"]))
+    func = _raises if name == "raises" else OBJECTIVES[name]
+    dim = data.draw(st.integers(1, 4))
+    lower, upper = np.full(dim, -1.0), np.full(dim, 2.0)
+    spoil = data.draw(st.integers(0, 7))  # 0-4: good bounds
+    if spoil == 5:
+        lower = data.draw(st.one_of(vectors(dim), vectors()))
+    elif spoil == 6:
+        upper = data.draw(st.one_of(vectors(dim), vectors()))
+    elif spoil == 7:
+        lower = data.draw(st.sampled_from(JUNK[:6]))
+    method = data.draw(st.sampled_from(["EOSMA", "DE", "CMA-ES", "L-SHADE", "PSO", "SMA", "nope"]))
+    try:
+        problem = _call(Problem.from_callable, func, lower, upper)
+        if problem is None:
+            return
+        res = _call(minimize, problem, method, seed=0,
+                    pop_size=data.draw(st.sampled_from([10, 20, 12, 0, "x"])),
+                    max_iter=data.draw(st.sampled_from([3, 1, 2, 0])))
+    except UserError:
+        assert name == "raises"
+        return
+    if res is None:
+        return
+    assert name not in ("strings", "complex", "bool", "None", "wrong count", "raises")
+    assert np.all(res.x >= problem.lower) and np.all(res.x <= problem.upper)

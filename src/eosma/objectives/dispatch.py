@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, objmode
 
+from eosma.checks import real_array
 from eosma.objectives.ik_kernel import (
     IK_BI_EULER,
     IK_BI_GEODESIC,
@@ -34,8 +35,9 @@ _CALLBACKS: dict[int, object] = {}
 
 
 def _python_objective(key: int, X: np.ndarray, F: np.ndarray) -> None:
-    """Run the registered Python objective ``key`` on X; NaN becomes +inf (never selected)."""
-    values = np.asarray(_CALLBACKS[key](X.copy()), dtype=np.float64)
+    """Run the registered Python objective ``key`` on X; NaN becomes +inf (never selected).
+    Anything but real numbers (strings, None, complex, bool, objects) is a TypeError."""
+    values = real_array(_CALLBACKS[key](X.copy()), "the objective's values", finite=False)
     if values.size != F.size:
         raise ValueError(f"objective returned {values.size} values for {X.shape[0]} points; "
                          f"expected shape {F.shape}")
