@@ -356,3 +356,41 @@ def test_fuzz_minimize_with_python_objectives(data):
         return
     assert name not in ("strings", "complex", "bool", "None", "wrong count", "raises")
     assert np.all(res.x >= problem.lower) and np.all(res.x <= problem.upper)
+
+
+@fuzz(40)
+@given(data=st.data())
+def test_fuzz_pareto_ik(data):
+    """pareto_ik with any multi-objective method and keywords (small budgets): a front of
+    non-dominated members inside the limits with a finite hypervolume, or a clear error."""
+    from eosma.ik.pareto import pareto_ik
+
+    chain = get_robot(data.draw(st.sampled_from(ROBOTS)))
+    T = _reachable(chain, data)
+    target = data.draw(st.sampled_from([T, np.r_[T[:3, 3], eosma.kinematics.euler_eq26(T)]]))
+    good = {"method": st.sampled_from(["MOEOSMA-LM", "MOEOSMA", "MOPSO", "NSGA-II",
+                                       "MOEA/D"]),
+            "pop_size": st.sampled_from([10, 12, 20]), "max_iter": st.sampled_from([2, 3]),
+            "archive_size": st.sampled_from([10, 20, 5]),
+            "metric": st.sampled_from(["euler", "geodesic"]), "seed": st.sampled_from([0, 3]),
+            "ref": st.sampled_from([(1.0, 1.0), (10.0, 5.0)])}
+    bad = {"method": st.sampled_from(["EOSMA", "bogus", None]),
+           "pop_size": st.sampled_from([3, 0, -1, "10"]), "max_iter": st.sampled_from([0, 1.5]),
+           "archive_size": st.sampled_from([0, -3]), "metric": st.just("bogus"),
+           "seed": st.sampled_from([-1, "x"]),
+           "ref": st.sampled_from([(0.0, 0.0), (-1, 2), (math.nan, 1.0), (1.0,), "ref"])}
+    spoiled = data.draw(st.sets(st.sampled_from(sorted(bad)), max_size=2))
+    kw = {k: data.draw(bad[k] if k in spoiled else good[k]) for k in good}
+    if data.draw(st.integers(0, 3)) == 0:
+        target = targets(chain, data)
+    res = _call(pareto_ik, chain, target, **kw)
+    if res is None:
+        return
+    errors = res.F
+    assert len(errors) >= 1 and res.q.shape == (len(errors), chain.dof)
+    assert 0 <= res.knee < len(errors)
+    assert res.hypervolume is None or (math.isfinite(res.hypervolume)
+                                       and res.hypervolume >= 0)
+    for f in errors:  # no member dominates another
+        assert not np.any(np.all(errors <= f, axis=1) & np.any(errors < f, axis=1))
+    assert np.all(res.q >= chain.lower) and np.all(res.q <= chain.upper)

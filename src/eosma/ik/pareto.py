@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from eosma.checks import real_array
 from eosma.ik.front_polish import front_weights, polish_front
 from eosma.ik.paper_rule import seed_sequence
 from eosma.ik.target import as_target, ik_problem
@@ -69,6 +70,16 @@ def paper_reference_point(chain: Chain, target) -> tuple[float, float] | None:
     return None
 
 
+def _reference_point(ref) -> tuple[float, float]:
+    """``ref`` as (position error m, orientation error rad): two finite positive numbers, or a
+    clear error before any run."""
+    point = real_array(ref, "ref").reshape(-1)
+    if point.shape != (2,) or not np.all(point > 0):
+        raise ValueError(f"ref must be two positive numbers (position error in m, orientation "
+                         f"error in rad), got {ref!r}")
+    return float(point[0]), float(point[1])
+
+
 def pareto_ik(
     robot: str | Chain,
     target,
@@ -98,6 +109,7 @@ def pareto_ik(
     """
     chain = get_robot(robot)
     tgt = as_target(target)
+    ref = None if ref is None else _reference_point(ref)
     problem = ik_problem(chain, tgt, mode="biobjective", metric=metric)
     root, seed = seed_sequence(seed)  # a drawn seed is reported, so the run can be repeated
     hybrid = isinstance(method, str) and method.upper() == HYBRID
@@ -116,8 +128,6 @@ def pareto_ik(
     q, F = X[order], F[order]
     if ref is None and metric == "euler":
         ref = paper_reference_point(chain, target)
-    if ref is not None:
-        ref = (float(ref[0]), float(ref[1]))
     hv = None if ref is None else hypervolume(F, ref)
     return ParetoResult(q=q, F=F, knee=knee_point(F), hypervolume=hv, ref=ref, metric=metric,
                         method=name, nfev=nfev, time_s=time_s, seed=seed)
