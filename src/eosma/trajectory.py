@@ -9,7 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
+from eosma.checks import Param
 from eosma.kinematics import Chain
+
+DURATION = Param(2.0, 1e-3, 1e6)  # s: a motion's time (1 ms to 11 days)
+STEPS = Param(101, 2, 100_000, integer=True)  # samples of a motion (each drawn in four figures)
 
 
 @dataclass
@@ -32,24 +36,25 @@ class Trajectory:
 
 
 def quintic(q0: np.ndarray, q1: np.ndarray, duration: float, steps: int) -> tuple[np.ndarray, ...]:
-    """Quintic blend q(t) = q0 + (q1 − q0)·s(τ), s = 10τ³ − 15τ⁴ + 6τ⁵, τ = t / duration."""
+    """Quintic blend q(t) = q0 + (q1 − q0)·s(τ), s = 10τ³ − 15τ⁴ + 6τ⁵, τ = t / duration;
+    returns (t, q, q̇, q̈) for ``steps`` samples."""
     q0 = np.asarray(q0, dtype=float)
     q1 = np.asarray(q1, dtype=float)
     if q0.shape != q1.shape or q0.ndim != 1:
         raise ValueError("start and goal must be joint vectors of one length")
     if not (np.all(np.isfinite(q0)) and np.all(np.isfinite(q1))):
         raise ValueError("start and goal must be finite")
-    if not np.isfinite(duration) or duration <= 0:
-        raise ValueError("duration must be a positive number of seconds")
-    if steps < 2:
-        raise ValueError("a trajectory needs at least 2 samples")
+    duration = DURATION.check(duration, "duration (s)")
+    steps = int(STEPS.check(steps, "steps"))
     t = np.linspace(0.0, duration, steps)
     tau = t / duration
     s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
     sd = (30 * tau**2 - 60 * tau**3 + 30 * tau**4) / duration
     sdd = (60 * tau - 180 * tau**2 + 120 * tau**3) / duration**2
     dq = q1 - q0
-    return t, q0 + np.outer(s, dq), np.outer(sd, dq), np.outer(sdd, dq)
+    # (1 − s)·q0 + s·q1: exactly q0 and q1 at the ends, whatever their size
+    q = np.outer(1.0 - s, q0) + np.outer(s, q1)
+    return t, q, np.outer(sd, dq), np.outer(sdd, dq)
 
 
 def joint_trajectory(chain: Chain, q0, q1, *, duration: float = 2.0,

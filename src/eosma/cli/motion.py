@@ -24,11 +24,12 @@ from eosma.cli.demo import DEMO_TARGET
 from eosma.cli.io import InputError, check_out_dir, json_text, note
 from eosma.cli.rows import csv_bool, read_rows_file, scale_rows, write_csv
 from eosma.extras import require
+from eosma.trajectory import DURATION, STEPS
 
 PATH_STEPS = 200  # poses of a straight-line path by default
 MAX_PATH_STEPS = 10**7  # as eosma.ik.straight_line
-MAX_SIM_STEPS = 100_000  # samples of a simulated motion (each drawn in four figures)
-SIM_DURATION = (1e-3, 1e6)  # s: a motion's time (1 ms to 11 days)
+MAX_SIM_STEPS = int(STEPS.high)  # samples of a simulated motion
+SIM_DURATION = (DURATION.low, DURATION.high)  # s: a motion's time
 ERROR_FLOOR = 1e-17  # exact zeros drawn here on the log-scale error panel
 
 

@@ -30,6 +30,20 @@ def check_limits(lower: Iterable[float], upper: Iterable[float], joints: Iterabl
                              "a continuous joint")
 
 
+def _transform(T, what: str) -> np.ndarray:
+    """``T`` as a 4×4 rigid transform, or a clear error naming ``what``."""
+    from eosma.kinematics.pose import ROTATION_TOL
+
+    arr = real_array(T, what)
+    if arr.shape != (4, 4):
+        raise ValueError(f"{what} must be a 4×4 transform, got shape {arr.shape}")
+    if not _kernels.rotation_defect(arr) <= ROTATION_TOL or not np.array_equal(
+            arr[3], [0.0, 0.0, 0.0, 1.0]):
+        raise ValueError(f"{what} must be a rigid transform: a rotation block and the last "
+                         "row 0 0 0 1")
+    return arr
+
+
 def _rot_x(alpha: float) -> np.ndarray:
     c, s = np.cos(alpha), np.sin(alpha)
     return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
@@ -65,11 +79,14 @@ class Chain:
     named_configurations: Mapping[str, np.ndarray] = field(default_factory=dict)  # read-only
 
     def __post_init__(self) -> None:
-        frames = np.ascontiguousarray(self.frames, dtype=np.float64)
+        frames = np.ascontiguousarray(real_array(self.frames, "chain transforms", finite=False))
         jt = np.ascontiguousarray(self.joint_types, dtype=np.int64)
-        lower = np.asarray(self.lower, dtype=np.float64).reshape(-1)
-        upper = np.asarray(self.upper, dtype=np.float64).reshape(-1)
+        lower = real_array(self.lower, "lower joint limits", finite=False).reshape(-1)
+        upper = real_array(self.upper, "upper joint limits", finite=False).reshape(-1)
         n = jt.shape[0]
+        if jt.ndim != 1 or n == 0:
+            raise ValueError(f"a chain needs one or more joints, got joint types of shape "
+                             f"{jt.shape}")
         if frames.shape != (n + 1, 3, 4):
             raise ValueError(f"frames must have shape ({n + 1}, 3, 4) for {n} joints, "
                              f"got {frames.shape}")
@@ -125,15 +142,16 @@ class Chain:
         paper's Eq. 22). ``convention="modified"`` (Craig): A_i = Rx(α_{i-1})·Tx(a_{i-1})·
         Rz(θ_i + offset_i)·Tz(d_i), with row i holding α_{i-1} and a_{i-1}.
         """
-        rows = [np.asarray(v, dtype=float).reshape(-1) for v in (a, alpha, d)]
+        rows = [real_array(v, f"DH column {name}").reshape(-1)
+                for v, name in ((a, "a"), (alpha, "alpha"), (d, "d"))]
         n = rows[0].shape[0]
         if any(r.shape[0] != n for r in rows):
             raise ValueError("DH columns a, alpha and d must have the same length")
-        off = np.zeros(n) if offset is None else np.asarray(offset, dtype=float).reshape(-1)
+        off = np.zeros(n) if offset is None else real_array(offset, "offset").reshape(-1)
         if off.shape[0] != n:
             raise ValueError(f"offset must have {n} entries")
         a_, al_, d_ = rows
-        mats = [np.eye(4) if base is None else np.asarray(base, dtype=float)]
+        mats = [np.eye(4) if base is None else _transform(base, "base")]
         for i in range(n):
             if convention == "standard":
                 pre = _rot_z(off[i])
@@ -147,11 +165,11 @@ class Chain:
             mats[-1] = mats[-1] @ pre
             mats.append(post)
         if tool is not None:
-            mats[-1] = mats[-1] @ np.asarray(tool, dtype=float)
+            mats[-1] = mats[-1] @ _transform(tool, "tool")
         frames = np.stack([m[:3, :] for m in mats])
         return cls(name=name, frames=frames, joint_types=np.zeros(n, dtype=np.int64),
-                   lower=np.asarray(lower, dtype=np.float64),
-                   upper=np.asarray(upper, dtype=np.float64), **kwargs)
+                   lower=real_array(lower, "lower joint limits", finite=False),
+                   upper=real_array(upper, "upper joint limits", finite=False), **kwargs)
 
     # ----------------------------------------------------------------- queries
     @property
