@@ -45,16 +45,13 @@ _C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.1666666
 
 @njit(inline="always", error_model="numpy")
 def sincos(x: float) -> tuple[float, float]:
-    """(sin x, cos x) together, after Cephes (within 1–2 ulp of libm); beyond |x| = 1e9, where
-    its range reduction loses the angle, from libm.
+    """(sin x, cos x) together, after Cephes (|x| < 1e9, within 1–2 ulp of libm).
 
     The libm calls cost about 23 ns per pair on the development machine, three quarters of an
     FK; one shared range reduction and two short polynomials cost a fraction of that.
     """
-    ax = abs(x)
-    if ax > 1e9:  # never a joint angle inside its limits: the branch is always predicted
-        return np.sin(x), np.cos(x)
     sgn = 1.0 if x >= 0.0 else -1.0
+    ax = abs(x)
     j = int(ax * _FOPI)
     j += j & 1  # Cephes: an odd octant moves up one, so j is even
     y = float(j)

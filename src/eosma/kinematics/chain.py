@@ -188,7 +188,9 @@ class Chain:
     def check_q(self, q: np.ndarray | Sequence[float], *, name: str = "q",
                 ndim: int | tuple[int, ...] = (1, 2)) -> np.ndarray:
         """``q`` as a float array of shape (n,) or (P, n) (``ndim`` says which); a TypeError
-        unless it holds real numbers, a clear ``ValueError`` for a wrong shape, NaN or inf."""
+        unless it holds real numbers, a clear ``ValueError`` for a wrong shape, NaN, inf or a
+        value beyond ``MAX_EXTENT`` (where no joint limit can lie; FK's sine and cosine are
+        exact to 1e9 rad)."""
         arr = real_array(q, name, finite=False)
         dims = (ndim,) if isinstance(ndim, int) else ndim
         if arr.ndim not in dims or arr.shape[-1] != self.dof:
@@ -197,6 +199,9 @@ class Chain:
                              f"got shape {arr.shape}")
         if not np.all(np.isfinite(arr)):
             raise ValueError(f"{name} contains NaN or inf")
+        if np.abs(arr).max(initial=0.0) > MAX_EXTENT:  # no joint limit lies out there
+            raise ValueError(f"{name} has values beyond {MAX_EXTENT:g} (rad or m): not joint "
+                             "values of a real arm (degrees? convert with numpy.deg2rad)")
         return arr
 
     def within_limits(self, q: np.ndarray, tol: float = 0.0) -> bool:
