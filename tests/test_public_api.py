@@ -22,3 +22,15 @@ def test_pareto_ik_loads_on_first_use():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == ["False", "True", "eosma.ik.pareto"]
+
+
+def test_building_the_robots_runs_no_compiled_code():
+    """Importing eosma and building every built-in robot dispatches no numba kernel (the
+    first dispatch sets up numba's target, about 0.4 s, and a cold one compiles)."""
+    code = ("import eosma, gc\nfrom numba.core.registry import CPUDispatcher\n"
+            "[eosma.get_robot(name) for name in eosma.robot_names()]\n"
+            "used = [d.py_func.__qualname__ for d in gc.get_objects()\n"
+            "        if isinstance(d, CPUDispatcher) and d.signatures]\nprint(used)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]"
