@@ -17,10 +17,10 @@ from hypothesis import strategies as st
 
 from eosma.kinematics import euler_eq26, get_robot, matrix_to_quaternion
 from eosma.kinematics.urdf import load_urdf
-from tests.cli.harness import Run, check_contract
+from tests.cli.harness import HANG_SECONDS, Run, check_contract
 from tests.support.paths import DATA
 
-SECONDS = 30.0
+SECONDS = HANG_SECONDS
 UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 ROBOTS = ("paper7dof", "panda", "iiwa14")
 URDFS = ((DATA / "panda_arm.urdf", "panda_link8"), (DATA / "lbr_iiwa.urdf", None))

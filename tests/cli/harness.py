@@ -15,6 +15,9 @@ from pathlib import Path
 from eosma.cli import main
 
 EXIT_CODES = (0, 1, 2)  # done; a solve missed the success rule; bad input
+# A call still running after this long is hung. Generous because a call can compile kernels
+# (cold, on two test workers sharing two cores, a batch kernel took over 20 s).
+HANG_SECONDS = 120.0
 
 
 class Hang(BaseException):
@@ -51,7 +54,7 @@ class Run:
                 f"stderr: {self.err!r}\nwarnings: {self.warnings}")
 
 
-def run_cli(capsys, argv: Sequence[str], seconds: float = 20.0) -> Run:
+def run_cli(capsys, argv: Sequence[str], seconds: float = HANG_SECONDS) -> Run:
     """``eosma.cli.main(argv)`` with stdout and stderr captured, warnings recorded and a time
     limit."""
     capsys.readouterr()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.cli.harness import check_contract, run_cli, tree
+from tests.cli.harness import HANG_SECONDS, check_contract, run_cli, tree
 from tests.support.paths import DATA
 
 PARTS = [tomllib.loads(path.read_text(encoding="utf-8"))
@@ -19,7 +19,6 @@ PARTS = [tomllib.loads(path.read_text(encoding="utf-8"))
 CORPUS = {"files": {k: v for part in PARTS for k, v in part.get("files", {}).items()},
           "case": [case for part in PARTS for case in part.get("case", [])]}
 CASES = CORPUS["case"]
-SECONDS = 20.0  # per command line: longer is a hang
 _SURROGATE = re.compile(r"\{sur:([0-9a-f]{2})\}")
 
 
@@ -70,10 +69,10 @@ def test_bad_input(case, tmp_path, monkeypatch, capsys):
     write_files(tmp_path, case)
     monkeypatch.chdir(tmp_path)  # default output folders land here too
     for argv in case.get("before", []):
-        run = run_cli(capsys, [expand(a, tmp_path) for a in argv], SECONDS)
+        run = run_cli(capsys, [expand(a, tmp_path) for a in argv], HANG_SECONDS)
         assert run.code == 0, run
     files = tree(tmp_path)
-    run = run_cli(capsys, [expand(a, tmp_path) for a in case["argv"]], SECONDS)
+    run = run_cli(capsys, [expand(a, tmp_path) for a in case["argv"]], HANG_SECONDS)
     check_contract(run)
     assert run.code == case.get("exit", 2), run
     assert expand(case["stderr"], tmp_path) in run.err, run

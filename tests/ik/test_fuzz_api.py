@@ -18,10 +18,10 @@ from hypothesis import strategies as st
 
 import eosma
 from eosma import Pose, get_robot, solve_ik, solve_ik_batch, solve_path, straight_line
-from tests.cli.harness import time_limit
+from tests.cli.harness import HANG_SECONDS, time_limit
 
 ROBOTS = ("panda", "iiwa14", "paper7dof")
-SECONDS = 60.0
+SECONDS = HANG_SECONDS
 
 
 def fuzz(examples: int):
