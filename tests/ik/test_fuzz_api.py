@@ -118,6 +118,12 @@ def keywords(data, chain) -> dict:
     return out
 
 
+def spoiled(data, good: dict, bad: dict) -> dict:
+    """The ``good`` value of every argument but up to two, which take a ``bad`` one."""
+    spoil = data.draw(st.sets(st.sampled_from(sorted(bad)), max_size=2))
+    return {k: data.draw(bad[k] if k in spoil else good[k]) for k in good}
+
+
 def _within(chain, q, T, tol) -> None:
     """q reaches T within tol (by FK) inside the limits."""
     assert np.all(q >= chain.lower) and np.all(q <= chain.upper)
@@ -379,8 +385,7 @@ def test_fuzz_pareto_ik(data):
            "archive_size": st.sampled_from([0, -3]), "metric": st.just("bogus"),
            "seed": st.sampled_from([-1, "x"]),
            "ref": st.sampled_from([(0.0, 0.0), (-1, 2), (math.nan, 1.0), (1.0,), "ref"])}
-    spoiled = data.draw(st.sets(st.sampled_from(sorted(bad)), max_size=2))
-    kw = {k: data.draw(bad[k] if k in spoiled else good[k]) for k in good}
+    kw = spoiled(data, good, bad)
     if data.draw(st.integers(0, 3)) == 0:
         target = targets(chain, data)
     res = _call(pareto_ik, chain, target, **kw)

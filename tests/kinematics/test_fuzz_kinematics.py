@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from eosma.kinematics import Chain, get_robot
 from eosma.trajectory import joint_trajectory
-from tests.ik.test_fuzz_api import JUNK, REAL, ROBOTS, _call, fuzz, joints, vectors
+from tests.ik.test_fuzz_api import JUNK, REAL, ROBOTS, _call, fuzz, joints, spoiled, vectors
 
 
 def _rigid(T: np.ndarray) -> bool:
@@ -38,12 +38,6 @@ def test_fuzz_fk_and_limits(data):
     assert inside is None or isinstance(inside, bool)
 
 
-def _spoiled(data, good: dict, bad: dict) -> dict:
-    """The ``good`` value of every argument but up to two, which take a ``bad`` one."""
-    spoil = data.draw(st.sets(st.sampled_from(sorted(bad)), max_size=2))
-    return {k: data.draw(bad[k] if k in spoil else good[k]) for k in good}
-
-
 @fuzz(80)
 @given(data=st.data())
 def test_fuzz_from_dh(data):
@@ -60,7 +54,7 @@ def test_fuzz_from_dh(data):
         "tool": st.sampled_from([np.zeros((4, 4)), np.eye(3), np.full((4, 4), np.nan), "tool",
                                  2 * np.eye(4)]),
         "base": st.sampled_from([np.zeros((4, 4)), np.eye(5), [[1.0]]])}
-    kw = _spoiled(data, good, bad)
+    kw = spoiled(data, good, bad)
     args = [kw.pop(k) for k in ("a", "alpha", "d", "lower", "upper")]
     kw = {k: v for k, v in kw.items() if v is not None or k == "convention"}
     chain = _call(Chain.from_dh, "fuzzed", *args, **kw)
@@ -83,7 +77,7 @@ def test_fuzz_joint_trajectory(data):
     bad = {"q0": st.just("joints"), "q1": st.just("joints"),
            "duration": st.one_of(REAL, st.sampled_from(["2", None, True, 1e7])),
            "steps": st.sampled_from([1, 0, -1, 2.5, "10", True, 10**12])}
-    kw = _spoiled(data, good, bad)
+    kw = spoiled(data, good, bad)
     for name in ("q0", "q1"):
         if isinstance(kw[name], str):  # any joints() value: None, junk, wrong length, …
             kw[name] = joints(chain, data)

@@ -169,8 +169,7 @@ class Chain:
             mats[-1] = mats[-1] @ _transform(tool, "tool")
         frames = np.stack([m[:3, :] for m in mats])
         return cls(name=name, frames=frames, joint_types=np.zeros(n, dtype=np.int64),
-                   lower=real_array(lower, "lower joint limits", finite=False),
-                   upper=real_array(upper, "upper joint limits", finite=False), **kwargs)
+                   lower=np.asarray(lower), upper=np.asarray(upper), **kwargs)  # checked there
 
     # ----------------------------------------------------------------- queries
     @property
