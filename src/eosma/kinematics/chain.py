@@ -189,8 +189,8 @@ class Chain:
                 ndim: int | tuple[int, ...] = (1, 2)) -> np.ndarray:
         """``q`` as a float array of shape (n,) or (P, n) (``ndim`` says which); a TypeError
         unless it holds real numbers, a clear ``ValueError`` for a wrong shape, NaN, inf or a
-        value beyond ``MAX_EXTENT`` (where no joint limit can lie; FK's sine and cosine are
-        exact to 1e9 rad)."""
+        value beyond ``MAX_EXTENT`` (where no joint limit can lie; FK's sine and cosine hold to
+        1–2 ulp up to 1e9 rad only)."""
         arr = real_array(q, name, finite=False)
         dims = (ndim,) if isinstance(ndim, int) else ndim
         if arr.ndim not in dims or arr.shape[-1] != self.dof:
