@@ -62,12 +62,15 @@ def warmup(*, everything: bool = False,
            on_task: Callable[[str, int, int], None] | None = None) -> list[tuple[str, float]]:
     """Run every warm-up task; returns (task, seconds) in order. ``on_task(name, done,
     total)`` is called after each."""
+    from eosma._tiers import compiled_only
+
     tasks = _default_method_tasks() + (_algorithm_tasks() if everything else [])
     times = []
-    for k, (name, task) in enumerate(tasks):
-        t0 = time.perf_counter()
-        task()
-        times.append((name, time.perf_counter() - t0))
-        if on_task is not None:
-            on_task(name, k + 1, len(tasks))
+    with compiled_only():  # the compiled kernels, not their Python twins
+        for k, (name, task) in enumerate(tasks):
+            t0 = time.perf_counter()
+            task()
+            times.append((name, time.perf_counter() - t0))
+            if on_task is not None:
+                on_task(name, k + 1, len(tasks))
     return times

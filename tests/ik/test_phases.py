@@ -44,8 +44,9 @@ def test_a_reachable_first_solve_compiles_no_eosma_phase():
 
 @pytest.mark.slow
 def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
-    """With an empty cache, a first solve without q_ref compiles neither EOSMA nor the
-    null-space walk (issue 11); the pose is made here, so the script compiles no FK."""
+    """With an empty cache, a first compiled solve without q_ref compiles neither EOSMA nor
+    the null-space walk (issue 11); the pose is made here, so the script compiles no FK.
+    (EOSMA_TWINS=0: a process's first solves run as Python otherwise, eosma._tiers.)"""
     chain = get_robot("panda")
     T = chain.fk(chain.random_q(np.random.default_rng(3)))
     script = (
@@ -59,7 +60,7 @@ def test_a_cold_first_solve_compiles_neither_eosma_nor_the_walk(tmp_path):
         "with event.install_listener('numba:compile', L()):\n"
         "    assert eosma.solve_ik('panda', T, seed=1).success\n"
         "print(*(int(f in names) for f in ('solve_local', 'eosma_kernel', 'closest')))\n")
-    assert _run(script, NUMBA_CACHE_DIR=str(tmp_path)) == ["1", "0", "0"]
+    assert _run(script, NUMBA_CACHE_DIR=str(tmp_path), EOSMA_TWINS="0") == ["1", "0", "0"]
 
 
 @pytest.mark.parametrize("robot", ["panda", "paper7dof"])
@@ -76,8 +77,8 @@ def test_two_phases_equal_one_compiled_call(robot, seeded):
         _solver.solve_one(chain.frames, chain.joint_types, chain.lower, chain.upper, rows,
                           True, 1e-9, np.empty(0), q_ref, hybrid._named(chain), 0.1, root,
                           index, budget, _solver.GLOBAL_WEIGHTS, q, stats)
-        Q, S = hybrid._run(chain, rows[None], True, 1e-9, np.empty((0, chain.dof)),
-                           q_ref.reshape(-1, chain.dof), 0.1, root, 62, first=index)
+        Q, S, _ = hybrid._run(chain, rows[None], True, 1e-9, np.empty((0, chain.dof)),
+                              q_ref.reshape(-1, chain.dof), 0.1, root, 62, first=index)
         assert stats[_solver.STATUS] == _solver.NOT_REACHED
         assert np.array_equal(Q[0], q)
         assert np.array_equal(S[0], stats, equal_nan=True)

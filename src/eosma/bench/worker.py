@@ -68,26 +68,28 @@ def _chain(robot: str, urdf: UrdfSource | None):
 
 def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
     """Load every algorithm's compiled kernel (one 1-iteration solve each), so that numba's
-    one-off load is not part of any task."""
+    one-off load is not part of any task, and no task runs a Python twin (eosma._tiers)."""
+    from eosma._tiers import compiled_only
     from eosma.ik import solve_ik
 
     chain = settings.chain()
     pose = chain.fk(0.5 * (chain.lower + chain.upper))
-    if settings.mode == MULTIOBJECTIVE:
-        from eosma.ik.pareto import pareto_ik
+    with compiled_only():
+        if settings.mode == MULTIOBJECTIVE:
+            from eosma.ik.pareto import pareto_ik
 
-        assert settings.archive_size is not None  # bi-objective settings carry one
+            assert settings.archive_size is not None  # bi-objective settings carry one
+            for method in methods:
+                pareto_ik(chain, pose, method=method, metric=settings.metric, seed=0,
+                          ref=settings.ref, pop_size=settings.pop_size, max_iter=1,
+                          archive_size=settings.archive_size)
+            return
+        target = pose[:3, 3] if settings.mode == "position" else pose
         for method in methods:
-            pareto_ik(chain, pose, method=method, metric=settings.metric, seed=0,
-                      ref=settings.ref, pop_size=settings.pop_size, max_iter=1,
-                      archive_size=settings.archive_size)
-        return
-    target = pose[:3, 3] if settings.mode == "position" else pose
-    for method in methods:
-        ik = get_ik_method(method)
-        call = ik.study_call({**_spec_settings(settings, 0), "max_failures": 1, "max_iter": 1},
-                             {})
-        solve_ik(chain, target, method=method, **call)
+            ik = get_ik_method(method)
+            call = ik.study_call({**_spec_settings(settings, 0), "max_failures": 1,
+                                  "max_iter": 1}, {})
+            solve_ik(chain, target, method=method, **call)
 
 
 def _spec_settings(settings: SolveSettings, seed) -> dict[str, Any]:

@@ -54,11 +54,13 @@ from typing import Any
 
 import numpy as np
 
+from eosma._tiers import Tiered
 from eosma.checks import Param, real_array
 from eosma.ik import _solver
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
 from eosma.kinematics import Chain
+from eosma.kinematics._kernels import rotation_defect
 
 NAME = "EOSMA-LM"
 MULTISTART = "MULTISTART-LM"  # the same local phase from random starts only (a baseline)
@@ -78,6 +80,9 @@ NULL_GAIN = 0.1
 SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
 JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
+# One target's local phase: as its Python twin for a process's first solves (eosma._tiers);
+# the target check compiled with it
+_LOCAL = Tiered(_solver.solve_local, then=lambda: rotation_defect(np.eye(4)))
 
 _FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
                _solver.FROM_NAMED: "named", _solver.FROM_LOCAL: "local",
@@ -200,6 +205,8 @@ def settings(tol: float, max_failures: int, null_gain: float, use_rot: bool,
 
 def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, parallel=False,
          first=0, global_phase=True):
+    """Solve every row; returns (Q, S, compiled): compiled is False when the local phase of a
+    single row ran as its Python twin (:mod:`eosma._tiers`, the same bits)."""
     m = rows.shape[0]
     Q = np.empty((m, chain.dof))
     S = np.empty((m, _solver.N_STATS))
@@ -210,19 +217,19 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     if m == 1:  # solve_local itself, with the argument types solve_many gives it: a first
         # solve compiles no solve_many (whose own compile re-optimizes all of solve_local's)
         x0, q_ref = _first_row(X0), (_first_row(Q_ref) if Q_ref.size else None)
-        _solver.solve_local(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain, root,
-                            first, budget, Q[0], S[0])
+        compiled = _LOCAL(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain, root,
+                          first, budget, Q[0], S[0])
         if S[0, _solver.STATUS] == _solver.PENDING:
             _solver.solve_global(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain,
                                  root, first, budget, _solver.GLOBAL_WEIGHTS, Q[0], S[0])
-        return Q, S
+        return Q, S, compiled
     kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
     kernel(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root, first, budget, Q, S)
     pending = np.flatnonzero(S[:, _solver.STATUS] == _solver.PENDING)
     if pending.size:
         _solver.solve_pending(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root,
                               first, budget, _solver.GLOBAL_WEIGHTS, pending, Q, S)
-    return Q, S
+    return Q, S, True
 
 
 def _first_row(A: np.ndarray) -> np.ndarray:
@@ -305,8 +312,8 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
     Q_ref = joint_rows(chain, q_ref, "q_ref")
     root, seed_value = root_words(seed)
     t0 = time.perf_counter()
-    Q, S = _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures,
-                global_phase=global_phase)
+    Q, S, compiled = _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures,
+                          global_phase=global_phase)
     kernel_time = time.perf_counter() - t0
     q, stats = Q[0], S[0]
     pos, ang = float(stats[_solver.POS]), float(stats[_solver.ROT])
@@ -321,7 +328,7 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
         nit=int(stats[_solver.NFEV]), restarts=max(attempts - 1, 0), time_s=kernel_time,
         method=name, mode="pose" if use_rot else "position", seed=seed_value,
         within_limits=bool(stats[_solver.WITHIN]),
-        history=_NO_HISTORY, kernel_time_s=kernel_time,
+        history=_NO_HISTORY, kernel_time_s=kernel_time, compiled=compiled,
         settings=settings(tol, max_failures, null_gain, use_rot, global_phase),
         found_from=_FOUND_FROM.get(int(stats[_solver.STATUS]), ""),
         reached_rotation=(rows[0, int(stats[_solver.ROTATION]), :, :3].copy() if has_rotation
@@ -353,7 +360,7 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
     for start in range(0, m, BATCH_CHUNK):
         stop = min(start + BATCH_CHUNK, m)
         part = slice(start, stop)
-        Q[part], S[part] = _run(chain, rows[part], use_rot, tol, _part(X0, part),
+        Q[part], S[part], _ = _run(chain, rows[part], use_rot, tol, _part(X0, part),
                                 _part(Q_ref, part), null_gain, root, max_failures,
                                 parallel=stop - start > 1, first=start)
         if on_progress is not None:

@@ -4,6 +4,8 @@ keeps a solution while moving it towards a reference configuration (:func:`close
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -38,7 +40,7 @@ def residual(T, target, use_rot, e):
     vz = 0.5 * (r10 - r01)
     s = np.sqrt(vx * vx + vy * vy + vz * vz)
     c = 0.5 * (r00 + r11 + r22 - 1.0)
-    angle = np.arctan2(s, c)
+    angle = math.atan2(s, c)
     if s > 1e-12:
         k = angle / s
         e[3], e[4], e[5] = k * vx, k * vy, k * vz

@@ -18,8 +18,10 @@ class IKResult:
     """Outcome of :func:`eosma.solve_ik`.
 
     ``time_s`` is the wall time of the whole call; ``kernel_time_s`` the part spent in the
-    compiled solver (for the metaheuristic methods: the summed run times). ``settings`` holds
-    every setting the method ran with.
+    solver's kernels (for the metaheuristic methods: the summed run times). ``compiled`` is
+    False when EOSMA-LM's local phase ran as its Python twin, as a process's first solves do
+    (:mod:`eosma._tiers`: the same bits, slower). ``settings`` holds every setting the method
+    ran with.
     """
 
     q: np.ndarray
@@ -44,6 +46,7 @@ class IKResult:
     found_from: str = ""  # EOSMA-LM: "x0", "q_ref", "named", "random", "global" or ""
     # The target rotation the answer reached: of an Eq. 26 triple's four, the nearest
     reached_rotation: np.ndarray | None = field(default=None, repr=False)
+    compiled: bool = True
 
     def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
         """JSON-ready fields (``q`` in ``angle_unit``; errors always in m and rad)."""
@@ -57,7 +60,7 @@ class IKResult:
             "restarts": self.restarts, "time_s": self.time_s,
             "kernel_time_s": self.kernel_time_s, "method": self.method, "mode": self.mode,
             "seed": self.seed, "within_limits": self.within_limits,
-            "found_from": self.found_from,
+            "found_from": self.found_from, "compiled": self.compiled,
             "reached_rotation": (None if self.reached_rotation is None
                                  else self.reached_rotation.tolist()),
         }

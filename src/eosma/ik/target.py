@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from eosma._tiers import quick
 from eosma.checks import real_array
 from eosma.kinematics import Chain, euler_eq26, euler_to_matrix
 from eosma.kinematics._kernels import rotation_defect
@@ -76,12 +77,14 @@ def beyond_reach(chain: Chain, position: np.ndarray) -> str:
             f"{chain.reach:.3f} m")
 
 
-def pose_matrix_problem(T: np.ndarray) -> str | None:
+def pose_matrix_problem(T: np.ndarray, defect=None) -> str | None:
     """Why a 4×4 array is not a homogeneous pose (NaN or inf, no rotation block, a wrong last
-    row), or None when it is one."""
+    row), or None when it is one. ``defect``: the rotation check, by default
+    :func:`~eosma.kinematics._kernels.rotation_defect` as :func:`~eosma._tiers.quick` gives
+    it (a batch passes the compiled kernel)."""
     if not np.isfinite(T).all():
         return "contains NaN or inf"
-    if not rotation_defect(T) <= ROTATION_TOL:
+    if not (defect or quick(rotation_defect))(T) <= ROTATION_TOL:
         return "the upper-left 3×3 block is not a rotation"
     if T[3, 0] != 0.0 or T[3, 1] != 0.0 or T[3, 2] != 0.0 or T[3, 3] != 1.0:
         return "last row must be (0, 0, 0, 1)"
@@ -150,7 +153,7 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
     reasons: list[str | None] = [None] * rows.shape[0]
     if arr.ndim == 3:
         for i in range(rows.shape[0]):
-            problem = pose_matrix_problem(arr[i])
+            problem = pose_matrix_problem(arr[i], rotation_defect)
             reasons[i] = None if problem is None else f"the target matrix: {problem}"
     else:
         finite = np.isfinite(arr).all(axis=1)

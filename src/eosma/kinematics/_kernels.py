@@ -11,6 +11,7 @@ local z axis. Standard DH, modified DH and URDF chains all fold into this one fo
 
 from __future__ import annotations
 
+import math
 import os
 from typing import NamedTuple
 
@@ -208,7 +209,7 @@ def fk_batch(frames: np.ndarray, jtypes: np.ndarray, Q: np.ndarray) -> np.ndarra
 def _atan_ratio(num: float, den: float) -> float:
     """One-argument ``arctan(num / den)`` as the paper writes it, defined where ``den == 0``."""
     if den != 0.0:
-        return np.arctan(num / den)
+        return math.atan(num / den)
     if num > 0.0:
         return 0.5 * np.pi
     if num < 0.0:
@@ -245,7 +246,7 @@ def rotation_angle(T: np.ndarray, R0: np.ndarray) -> float:
     h = np.sqrt(s) / (2.0 * np.sqrt(2.0))
     if h > 1.0:
         h = 1.0
-    return 2.0 * np.arcsin(h)
+    return 2.0 * math.asin(h)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

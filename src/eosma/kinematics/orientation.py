@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from eosma._tiers import quick
 from eosma.kinematics import _kernels
 
 
@@ -25,8 +26,10 @@ def euler_eq26(R: np.ndarray) -> np.ndarray:
     R = _as_rotations(R)
     flat = R.reshape(-1, *R.shape[-2:])
     out = np.empty((flat.shape[0], 3))
+    # one matrix, as a target of one solve: the kernel's twin until it is compiled (_tiers)
+    kernel = quick(_kernels.euler_eq26) if flat.shape[0] == 1 else _kernels.euler_eq26
     for k in range(flat.shape[0]):
-        _kernels.euler_eq26(np.ascontiguousarray(flat[k]), out[k])
+        kernel(np.ascontiguousarray(flat[k]), out[k])
     return out.reshape(*R.shape[:-2], 3)
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from eosma._tiers import quick
 from eosma.checks import real_array
 from eosma.kinematics._kernels import rotation_defect
 from eosma.kinematics.orientation import (
@@ -28,7 +29,7 @@ def _rotation(R, what: str) -> np.ndarray:
     R = np.ascontiguousarray(real_array(R, what))
     if R.shape != (3, 3):
         raise ValueError(f"{what} must be a 3×3 rotation matrix, got shape {R.shape}")
-    if not rotation_defect(R) <= ROTATION_TOL:
+    if not quick(rotation_defect)(R) <= ROTATION_TOL:
         raise ValueError(f"{what} is not a rotation matrix (RᵀR ≠ I or det ≤ 0)")
     return R
 

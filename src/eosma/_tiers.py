@@ -1,0 +1,170 @@
+"""Kernels that run as Python until compiling them pays (issue 11: a first solve in seconds).
+
+numba compiles a kernel on its first call: about 12 s for the default IK method's local phase
+on a 2-core machine, and about 0.5 s to load it from the disk cache in a new process. A user
+who solves a handful of poses, or runs ``eosma solve`` once, waits for that and nothing else.
+
+A kernel's *twin* is its own Python source (numba's ``py_func``) run by the interpreter, with
+every kernel it calls replaced by that kernel's twin. It computes the very same bits as the
+compiled kernel where the source keeps to what both evaluate alike:
+
+- IEEE arithmetic (+ − × ÷ and √, each correctly rounded in both) in the order written;
+  numba compiles without fastmath, so LLVM neither reorders nor fuses (no FMA);
+- libm's functions through ``math`` (numba's ``np.sin``, ``np.arctan2``, … and ``math.*``
+  all call the process's libm; NumPy's own ufuncs differ from it in the last bit);
+- NumPy's error model (``errstate`` ignore: inf and NaN instead of exceptions) and uint64
+  wrap-around (NumPy scalars), as numba's ``error_model="numpy"`` and integer types do.
+
+``tests/ik/test_tiers.py`` checks the identity on random targets of several arms, with and
+without ``x0`` and ``q_ref``, and fails for a kernel that leaves these rules.
+
+:class:`Tiered` picks per call. It runs the twin until the twin has spent ``LOAD_AFTER_S`` (when
+numba's disk cache holds the kernel) or ``COMPILE_AFTER_S`` (when it must be compiled) of wall
+time, then calls the compiled kernel for good: the rule of ski rental, with a short rent. A
+few solves never compile; a long run pays at most that much more than compiling at once.
+``EOSMA_TWINS=0`` in the environment, or :func:`compiled_only`, turns the twins off;
+:func:`twins_only` forces them.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import os
+import time
+import types
+from collections.abc import Callable, Iterator
+from typing import Any, cast
+
+import numpy as np
+from numba.core.dispatcher import Dispatcher
+
+# Wall seconds of twin time before the compiled kernel takes over. Measured on 200 random
+# poses per arm: the local phase's twin takes 4.4–5.8 ms per solve at the median (p95 27–74 ms)
+# against 0.04–0.08 ms compiled; compiling it takes about 12 s, loading it about 0.5 s.
+COMPILE_AFTER_S = 1.0
+LOAD_AFTER_S = 0.2
+
+AUTO, COMPILED, TWIN = "auto", "compiled", "twin"
+_mode = COMPILED if os.environ.get("EOSMA_TWINS", "1") == "0" else AUTO
+_twins: dict[int, tuple[Dispatcher, Callable[..., Any]]] = {}
+_globals: dict[int, dict[str, Any]] = {}
+
+
+def twin(kernel: Dispatcher) -> Callable[..., Any]:
+    """The Python twin of ``kernel``: its source with every kernel it calls swapped for its
+    twin (module globals and closure cells alike)."""
+    found = _twins.get(id(kernel))
+    if found is None:
+        func = cast(types.FunctionType, kernel.py_func)
+        closure = func.__closure__
+        if closure is not None:
+            closure = tuple(types.CellType(_swap(cell.cell_contents)) for cell in closure)
+        made = types.FunctionType(func.__code__, _module_globals(func), func.__name__,
+                                  func.__defaults__, closure)
+        made.__kwdefaults__ = func.__kwdefaults__
+        found = _twins[id(kernel)] = (kernel, made)  # holding kernel keeps its id unique
+    return found[1]
+
+
+def _swap(value: Any) -> Any:
+    return twin(value) if isinstance(value, Dispatcher) else value
+
+
+def _module_globals(func: types.FunctionType) -> dict[str, Any]:
+    """A copy of func's module namespace with its kernels swapped for twins, one per module
+    (stored before it is filled, so kernels of one module that call each other resolve)."""
+    key = id(func.__globals__)
+    names = _globals.get(key)
+    if names is None:
+        names = _globals[key] = dict(func.__globals__)
+        for name, value in list(names.items()):
+            names[name] = _swap(value)
+    return names
+
+
+def _on_disk(kernel: Dispatcher) -> bool:
+    """Whether numba's disk cache has an index for ``kernel`` (then loading it is cheap)."""
+    try:
+        return os.path.exists(kernel._cache._cache_file._index_path)  # type: ignore[attr-defined]
+    except AttributeError:  # no disk cache for this kernel, or numba's internals moved
+        return False
+
+
+@contextlib.contextmanager
+def _forced(mode: str) -> Iterator[None]:
+    global _mode
+    before, _mode = _mode, mode
+    try:
+        yield
+    finally:
+        _mode = before
+
+
+def compiled_only() -> contextlib.AbstractContextManager[None]:
+    """Within the block, tiered kernels run compiled (``eosma warmup``, the benchmarks)."""
+    return _forced(COMPILED)
+
+
+def twins_only() -> contextlib.AbstractContextManager[None]:
+    """Within the block, tiered kernels run as their twins (the tests of the identity)."""
+    return _forced(TWIN)
+
+
+def quick(kernel: Dispatcher) -> Callable[..., Any]:
+    """``kernel`` when it is compiled in this process, else its twin: for the small kernels
+    a tiered solve calls on its way in (target checks), which should neither compile nor
+    load anything while the solve runs as Python. A :class:`Tiered` compiles them when it
+    switches (its ``then``)."""
+    if not isinstance(kernel, Dispatcher) or _mode == COMPILED \
+            or (_mode == AUTO and kernel.signatures):
+        return kernel
+    return _quiet(twin(kernel))
+
+
+@functools.cache
+def _quiet(func: Callable[..., Any]) -> Callable[..., Any]:
+    """``func`` under NumPy's errstate ignore, as compiled kernels run (inf and NaN, no
+    warnings)."""
+    def run(*args: Any) -> Any:
+        with np.errstate(all="ignore"):
+            return func(*args)
+    return run
+
+
+class Tiered:
+    """``kernel`` called through its twin until compiling pays; see the module text. ``then``
+    is called once, when it first runs compiled (to compile the kernels of :func:`quick`)."""
+
+    def __init__(self, kernel: Dispatcher, then: Callable[[], object] | None = None) -> None:
+        self.kernel = kernel
+        self.then = then
+        self.twin_seconds = 0.0
+        self._limit: float | None = None
+
+    def _twin_serves(self) -> bool:
+        kernel = self.kernel
+        if not isinstance(kernel, Dispatcher) or _mode == COMPILED:
+            return False  # NUMBA_DISABLE_JIT (then it is plain Python already), or forced
+        if _mode == TWIN:
+            return True
+        if kernel.signatures:
+            return False  # compiled or loaded in this process
+        if self._limit is None:
+            self._limit = LOAD_AFTER_S if _on_disk(kernel) else COMPILE_AFTER_S
+        return self.twin_seconds < self._limit
+
+    def __call__(self, *args: Any) -> bool:
+        """Run the kernel on ``args`` (it writes its outputs into them); returns whether it
+        ran compiled."""
+        if self._twin_serves():
+            t0 = time.perf_counter()
+            with np.errstate(all="ignore"):
+                twin(self.kernel)(*args)
+            self.twin_seconds += time.perf_counter() - t0
+            return False
+        if self.then is not None:
+            then, self.then = self.then, None
+            then()
+        self.kernel(*args)
+        return True

@@ -1,0 +1,186 @@
+"""The Python twins of the solver's kernels (eosma._tiers) give the compiled kernels' bits, and
+the switch from twin to compiled happens where the module says. Poses come from FK of random
+joints, on three built-in arms and a URDF arm."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numba import njit
+
+from eosma import _tiers, get_robot, solve_ik, solve_ik_batch
+from eosma.ik import hybrid
+from eosma.ik.target import pose_matrix_problem
+from eosma.kinematics import euler_eq26
+from eosma.kinematics._kernels import rotation_defect
+from eosma.kinematics.urdf import load_urdf
+
+URDF = Path(__file__).parents[1] / "data" / "lbr_iiwa.urdf"
+TIMES = ("time_s", "kernel_time_s", "compiled")
+
+
+def _arm(name):
+    return load_urdf(URDF) if name == "urdf" else get_robot(name)
+
+
+def _fields(res):
+    """Every field of a result but its times and tier, NaN-aware."""
+    out = {k: v for k, v in vars(res).items() if k not in TIMES}
+    out["q"] = out["q"].tobytes()
+    out["history"] = out["history"].tobytes()
+    if out["reached_rotation"] is not None:
+        out["reached_rotation"] = out["reached_rotation"].tobytes()
+    return out
+
+
+def _both(chain, target, **kw):
+    with _tiers.twins_only():
+        as_twin = solve_ik(chain, target, **kw)
+    with _tiers.compiled_only():
+        compiled = solve_ik(chain, target, **kw)
+    return as_twin, compiled
+
+
+def _targets(chain, rng):
+    """A pose, a position, a 6-number Eq. 26 pose (four rotations count), and an unreachable
+    pose, each from random joints."""
+    q = chain.random_q(rng)
+    T = chain.fk(q)
+    angles = euler_eq26(T)
+    far = T.copy()
+    far[:3, 3] *= 10.0
+    return q, [T, T[:3, 3].copy(), np.r_[T[:3, 3], angles], far]
+
+
+@pytest.mark.parametrize("robot", ["panda", "iiwa14", "paper7dof", "urdf"])
+def test_twin_gives_the_compiled_bits(robot):
+    chain = _arm(robot)
+    rng = np.random.default_rng(abs(hash(robot)) % 2**32)
+    for i in range(6):
+        q, targets = _targets(chain, rng)
+        near = np.clip(q + rng.uniform(-0.2, 0.2, chain.dof), chain.lower, chain.upper)
+        for j, target in enumerate(targets):
+            for kw in ({}, {"x0": near}, {"q_ref": near}, {"q_ref": q}):
+                if j == 3 and kw:
+                    continue  # the unreachable pose runs the (compiled) EOSMA phase: once
+                as_twin, compiled = _both(chain, target, seed=10 * i + j, **kw)
+                assert not as_twin.compiled and compiled.compiled
+                assert _fields(as_twin) == _fields(compiled), (i, j, kw)
+
+
+def test_twin_reports_a_bad_row_as_the_kernel_does():
+    chain = get_robot("panda")
+    rows = chain.fk(chain.random_q(np.random.default_rng(3)))[None, :3, 3].copy()
+    rows[0, 0] = np.nan  # a batch of one row runs the tiered local phase
+    with _tiers.twins_only():
+        as_twin = solve_ik_batch(chain, rows, seed=0)
+    with _tiers.compiled_only():
+        compiled = solve_ik_batch(chain, rows, seed=0)
+    assert not as_twin.success[0] and as_twin.reason == compiled.reason
+    for name in ("q", "position_error", "nfev", "attempts"):
+        assert getattr(as_twin, name).tobytes() == getattr(compiled, name).tobytes()
+
+
+def test_quick_kernels_agree_with_the_compiled_ones():
+    """The target checks and the Eq. 26 angles of one matrix, as twins and compiled, on
+    random rotations (some scaled off being one) and on axis-aligned ones (zero divisors)."""
+    rng = np.random.default_rng(5)
+    axis_aligned = [np.diag(d) for d in ([1, 1, 1], [1, -1, -1], [-1, 1, -1])]
+    for k in range(200):
+        M = np.eye(4)
+        R = np.linalg.qr(rng.standard_normal((3, 3)))[0] * rng.choice([1.0, 1 + 1e-5])
+        M[:3, :3] = axis_aligned[k % 3] if k < 30 else R
+        with _tiers.twins_only():
+            checks = pose_matrix_problem(M), _tiers.quick(rotation_defect)(M)
+            angles = euler_eq26(M)
+        with _tiers.compiled_only():
+            assert checks == (pose_matrix_problem(M), rotation_defect(M))
+            assert angles.tobytes() == euler_eq26(M).tobytes()
+
+
+def test_the_rules_twins_keep_are_needed():
+    """NumPy's own arctan2 differs from libm's, which numba and math call: a kernel with
+    np.arctan2 would have a twin of other bits, so the kernels use math.atan2."""
+    x = np.random.default_rng(0).standard_normal((2, 2000))
+    numpy_ = np.arctan2(x[0], x[1])
+    libm = np.array([math.atan2(a, b) for a, b in x.T])
+    kernel = njit(lambda a, b: np.arctan2(a, b))
+    compiled = np.array([kernel(a, b) for a, b in x.T])
+    assert np.array_equal(compiled, libm)
+    if np.array_equal(numpy_, libm):
+        pytest.skip("this NumPy's arctan2 is libm's")
+
+
+def _counter():
+    @njit
+    def bump(x):
+        x[0] += 1.0
+    return bump
+
+
+def test_tiered_runs_the_twin_until_its_time_is_spent(monkeypatch):
+    monkeypatch.setattr(_tiers, "COMPILE_AFTER_S", 0.005)
+    bump = _counter()
+    thens = []
+    tiered = _tiers.Tiered(bump, then=lambda: thens.append(1))
+    x = np.zeros(1)
+    ran = []
+    while len(ran) < 10**6 and ran[-10:] != [True] * 10:
+        ran.append(tiered(x))
+    assert x[0] == len(ran)  # every call did the work, whichever way it ran
+    switch = ran.index(True)
+    assert switch > 0 and not any(ran[:switch]) and all(ran[switch:])
+    assert tiered.twin_seconds >= 0.005 and thens == [1]
+    assert bump.signatures  # compiled once it switched
+
+
+def test_tiered_runs_compiled_when_compiled_or_forced():
+    bump = _counter()
+    bump(np.zeros(1))
+    assert _tiers.Tiered(bump)(np.zeros(1))  # compiled in this process already
+    fresh = _counter()
+    with _tiers.compiled_only():
+        assert _tiers.Tiered(fresh)(np.zeros(1))
+    with _tiers.twins_only():
+        assert not _tiers.Tiered(_counter())(np.zeros(1))
+
+
+def test_twins_call_twins_across_modules():
+    from eosma.ik import lm_kernels
+    from eosma.kinematics import _kernels
+
+    local = _tiers.twin(hybrid._solver.solve_local)
+    converge = local.__globals__["converge"]
+    assert converge is _tiers.twin(lm_kernels.converge)
+    assert converge.__globals__["fk_jacobian"] is _tiers.twin(_kernels.fk_jacobian)
+    assert not isinstance(converge.__globals__["fk_jacobian"], type(_kernels.fk_jacobian))
+
+
+def test_first_solves_of_a_process_dispatch_no_kernel(tmp_path):
+    """A new process's first solves (a position, an Eq. 26 pose, a matrix, a Pose, with x0
+    and q_ref, and ``eosma solve``) run as twins: no numba kernel is loaded or compiled, so
+    they take milliseconds, not numba's compile (about 12 s) or first dispatch (0.5 s)."""
+    code = """if True:
+        import gc, numpy as np, eosma
+        from numba.core.registry import CPUDispatcher
+        from eosma.cli import main
+        arm = eosma.get_robot("panda")
+        T = np.eye(4); T[:3, 3] = (0.4, 0.1, 0.5); T[:3, :3] = np.diag([1.0, -1.0, -1.0])
+        results = [eosma.solve_ik(arm, [0.4, 0.1, 0.5], seed=0),
+                   eosma.solve_ik(arm, [0.4, 0.1, 0.5, 0.1, 0.2, 0.1], seed=1),
+                   eosma.solve_ik(arm, T, seed=2, q_ref=arm.random_q(np.random.default_rng(0))),
+                   eosma.solve_ik(arm, eosma.Pose.from_matrix(T), seed=3, x0=np.zeros(7))]
+        assert main(["solve", "--robot", "iiwa14", "--target", "0.4", "0.1", "0.5"]) == 0
+        used = [d.py_func.__qualname__ for d in gc.get_objects()
+                if isinstance(d, CPUDispatcher) and d.signatures]
+        print([(r.success, r.compiled) for r in results], used)
+    """
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    env.pop("EOSMA_TWINS", None)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env=env).stdout.strip().splitlines()[-1]
+    assert out == str([(True, False)] * 4) + " []"
