@@ -21,11 +21,17 @@ def test_the_cache_folder_is_keyed_by_version_and_kernel_code(monkeypatch, tmp_p
     assert _cache.kernel_hash() == before
     (package / "kernel.py").write_text("from numba import njit\n# changed\n")
     assert _cache.kernel_hash() != before
+    before = _cache.kernel_hash()
+    (package / "lazy.py").write_text("from eosma._jit import njit\n")  # eosma's own kernels
+    assert _cache.kernel_hash() != before
 
 
 def test_numba_caches_in_that_folder():
     import numba
 
+    from eosma._jit import load_numba
+
+    load_numba()  # what the first compiled call does
     assert eosma.CACHE_FOLDER is not None
     assert str(eosma.CACHE_FOLDER) == numba.config.CACHE_DIR
 

@@ -12,7 +12,7 @@ import eosma
 
 SRC = Path(eosma.__file__).resolve().parent
 # shared helpers and the paper's constants, below everything
-CORE = {"checks", "_loops", "_cache", "_tiers", "extras", "progress", "paper"}
+CORE = {"checks", "_loops", "_cache", "_jit", "_tiers", "extras", "progress", "paper"}
 # part → the parts it may import (besides itself and the core)
 ALLOWED = {
     "core": set(),

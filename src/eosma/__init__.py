@@ -2,9 +2,10 @@
 
 __version__ = "0.1.0"
 
-from eosma._cache import configure as _configure_cache  # before any kernel module
+from eosma._cache import cache_folder as _cache_folder
 
-CACHE_FOLDER = _configure_cache(__version__)
+# numba's disk cache for eosma's kernels, set when numba is first loaded (eosma._jit)
+CACHE_FOLDER = _cache_folder(__version__)
 
 from eosma.ik import (  # noqa: E402
     IKBatchResult,

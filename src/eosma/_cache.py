@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent
-_MARKERS = (b"from numba import", b"import numba")
+_MARKERS = (b"from eosma._jit import", b"from numba import", b"import numba")
 
 
 def kernel_hash() -> str:
@@ -40,7 +40,8 @@ def cache_folder(version: str) -> Path:
 
 
 def configure(version: str) -> Path | None:
-    """Point numba's cache at :func:`cache_folder`; before any kernel module is imported.
+    """Point numba's cache at :func:`cache_folder`; before any kernel becomes a dispatcher
+    (:func:`eosma._jit.load_numba` calls it).
     Returns the folder, or None where it cannot be created (numba's default then applies)."""
     import numba
 

@@ -11,7 +11,8 @@ permutation as a stable sort.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from eosma._jit import njit
 
 
 @njit(cache=True, inline="always")

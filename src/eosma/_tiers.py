@@ -18,10 +18,10 @@ compiled kernel where the source keeps to what both evaluate alike:
 ``tests/ik/test_tiers.py`` checks the identity on random targets of several arms, with and
 without ``x0`` and ``q_ref``, and fails for a kernel that leaves these rules.
 
-:class:`Tiered` picks per call. It runs the twin until the twin has spent ``LOAD_AFTER_S`` (when
-numba's disk cache holds the kernel) or ``COMPILE_AFTER_S`` (when it must be compiled) of wall
-time, then calls the compiled kernel for good: the rule of ski rental, with a short rent. A
-few solves never compile; a long run pays at most that much more than compiling at once.
+:class:`Tiered` picks per call. It runs the twin until the twin has spent ``COMPILE_AFTER_S``
+of wall time, then calls the compiled kernel for good (loaded from numba's disk cache, or
+compiled): the rule of ski rental, with a short rent. A few solves never load numba at all
+(:mod:`eosma._jit`); a long run pays at most that second more than compiling at once.
 ``EOSMA_TWINS=0`` in the environment, or :func:`compiled_only`, turns the twins off;
 :func:`twins_only` forces them.
 """
@@ -37,24 +37,27 @@ from collections.abc import Callable, Iterator
 from typing import Any, cast
 
 import numpy as np
-from numba.core.dispatcher import Dispatcher
+
+from eosma._jit import Kernel, is_kernel
+
+AnyKernel = Any  # an eosma._jit.Kernel or, once numba is loaded, its dispatcher
 
 # Wall seconds of twin time before the compiled kernel takes over. Measured on 200 random
 # poses per arm: the local phase's twin takes 4.4–5.8 ms per solve at the median (p95 27–74 ms)
-# against 0.04–0.08 ms compiled; compiling it takes about 12 s, loading it about 0.5 s.
+# against 0.04–0.08 ms compiled; compiling it takes about 12 s, loading it from the disk cache
+# about 1 s (numba's import and first dispatch included).
 COMPILE_AFTER_S = 1.0
-LOAD_AFTER_S = 0.2
 
 AUTO, COMPILED, TWIN = "auto", "compiled", "twin"
 _mode = COMPILED if os.environ.get("EOSMA_TWINS", "1") == "0" else AUTO
-_twins: dict[int, tuple[Dispatcher, Callable[..., Any]]] = {}
+_twins: dict[int, tuple[AnyKernel, Callable[..., Any]]] = {}
 _globals: dict[int, dict[str, Any]] = {}
 
 
-def twin(kernel: Dispatcher) -> Callable[..., Any]:
+def twin(kernel: AnyKernel) -> Callable[..., Any]:
     """The Python twin of ``kernel``: its source with every kernel it calls swapped for its
     twin (module globals and closure cells alike)."""
-    found = _twins.get(id(kernel))
+    found = _twins.get(id(kernel.py_func))  # one twin for a Kernel and its dispatcher
     if found is None:
         func = cast(types.FunctionType, kernel.py_func)
         closure = func.__closure__
@@ -63,12 +66,12 @@ def twin(kernel: Dispatcher) -> Callable[..., Any]:
         made = types.FunctionType(func.__code__, _module_globals(func), func.__name__,
                                   func.__defaults__, closure)
         made.__kwdefaults__ = func.__kwdefaults__
-        found = _twins[id(kernel)] = (kernel, made)  # holding kernel keeps its id unique
+        found = _twins[id(func)] = (func, made)  # holding func keeps its id unique
     return found[1]
 
 
 def _swap(value: Any) -> Any:
-    return twin(value) if isinstance(value, Dispatcher) else value
+    return twin(value) if is_kernel(value) else value
 
 
 def _module_globals(func: types.FunctionType) -> dict[str, Any]:
@@ -81,14 +84,6 @@ def _module_globals(func: types.FunctionType) -> dict[str, Any]:
         for name, value in list(names.items()):
             names[name] = _swap(value)
     return names
-
-
-def _on_disk(kernel: Dispatcher) -> bool:
-    """Whether numba's disk cache has an index for ``kernel`` (then loading it is cheap)."""
-    try:
-        return os.path.exists(kernel._cache._cache_file._index_path)  # type: ignore[attr-defined]
-    except AttributeError:  # no disk cache for this kernel, or numba's internals moved
-        return False
 
 
 @contextlib.contextmanager
@@ -111,13 +106,12 @@ def twins_only() -> contextlib.AbstractContextManager[None]:
     return _forced(TWIN)
 
 
-def quick(kernel: Dispatcher) -> Callable[..., Any]:
+def quick(kernel: AnyKernel) -> Callable[..., Any]:
     """``kernel`` when it is compiled in this process, else its twin: for the small kernels
     a tiered solve calls on its way in (target checks), which should neither compile nor
     load anything while the solve runs as Python. A :class:`Tiered` compiles them when it
     switches (its ``then``)."""
-    if not isinstance(kernel, Dispatcher) or _mode == COMPILED \
-            or (_mode == AUTO and kernel.signatures):
+    if not is_kernel(kernel) or _mode == COMPILED or (_mode == AUTO and kernel.signatures):
         return kernel
     return _quiet(twin(kernel))
 
@@ -136,23 +130,20 @@ class Tiered:
     """``kernel`` called through its twin until compiling pays; see the module text. ``then``
     is called once, when it first runs compiled (to compile the kernels of :func:`quick`)."""
 
-    def __init__(self, kernel: Dispatcher, then: Callable[[], object] | None = None) -> None:
+    def __init__(self, kernel: AnyKernel, then: Callable[[], object] | None = None) -> None:
         self.kernel = kernel
         self.then = then
         self.twin_seconds = 0.0
-        self._limit: float | None = None
 
     def _twin_serves(self) -> bool:
         kernel = self.kernel
-        if not isinstance(kernel, Dispatcher) or _mode == COMPILED:
+        if not is_kernel(kernel) or _mode == COMPILED:
             return False  # NUMBA_DISABLE_JIT (then it is plain Python already), or forced
         if _mode == TWIN:
             return True
         if kernel.signatures:
             return False  # compiled or loaded in this process
-        if self._limit is None:
-            self._limit = LOAD_AFTER_S if _on_disk(kernel) else COMPILE_AFTER_S
-        return self.twin_seconds < self._limit
+        return self.twin_seconds < COMPILE_AFTER_S
 
     def __call__(self, *args: Any) -> bool:
         """Run the kernel on ``args`` (it writes its outputs into them); returns whether it
@@ -166,5 +157,7 @@ class Tiered:
         if self.then is not None:
             then, self.then = self.then, None
             then()
+        if isinstance(self.kernel, Kernel):
+            self.kernel = self.kernel.compiled()  # calls go to the dispatcher, not through
         self.kernel(*args)
         return True

@@ -162,11 +162,11 @@ def test_twins_call_twins_across_modules():
 
 def test_first_solves_of_a_process_dispatch_no_kernel(tmp_path):
     """A new process's first solves (a position, an Eq. 26 pose, a matrix, a Pose, with x0
-    and q_ref, and ``eosma solve``) run as twins: no numba kernel is loaded or compiled, so
-    they take milliseconds, not numba's compile (about 12 s) or first dispatch (0.5 s)."""
+    and q_ref, and ``eosma solve``) run as twins: numba is not even imported (eosma._jit), so
+    they take milliseconds, not numba's compile (about 12 s) or its import and first dispatch
+    (about 1 s)."""
     code = """if True:
-        import gc, numpy as np, eosma
-        from numba.core.registry import CPUDispatcher
+        import sys, numpy as np, eosma
         from eosma.cli import main
         arm = eosma.get_robot("panda")
         T = np.eye(4); T[:3, 3] = (0.4, 0.1, 0.5); T[:3, :3] = np.diag([1.0, -1.0, -1.0])
@@ -175,12 +175,10 @@ def test_first_solves_of_a_process_dispatch_no_kernel(tmp_path):
                    eosma.solve_ik(arm, T, seed=2, q_ref=arm.random_q(np.random.default_rng(0))),
                    eosma.solve_ik(arm, eosma.Pose.from_matrix(T), seed=3, x0=np.zeros(7))]
         assert main(["solve", "--robot", "iiwa14", "--target", "0.4", "0.1", "0.5"]) == 0
-        used = [d.py_func.__qualname__ for d in gc.get_objects()
-                if isinstance(d, CPUDispatcher) and d.signatures]
-        print([(r.success, r.compiled) for r in results], used)
+        print([(r.success, r.compiled) for r in results], "numba" in sys.modules)
     """
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
     env.pop("EOSMA_TWINS", None)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env=env).stdout.strip().splitlines()[-1]
-    assert out == str([(True, False)] * 4) + " []"
+    assert out == str([(True, False)] * 4) + " False"

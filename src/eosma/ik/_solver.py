@@ -29,8 +29,8 @@ batch size, the chunking or the thread count.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange, uint64
 
+from eosma._jit import njit, prange, uint64
 from eosma._loops import clip_vec, copy_vec, fill_vec
 from eosma.ik.lm_kernels import closest, converge, nearest, residual, residual_set
 from eosma.kinematics._kernels import ChainArrays, euler_eq26, fk_jacobian

@@ -20,8 +20,8 @@ rotation vector of R_target·Rᵀ (geometric Jacobian); steps as in
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.ik.lm_kernels import residual as _residual
 from eosma.kinematics._kernels import euler_eq26, fk34, fk_jacobian
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import copy_mat, copy_vec, distance
 from eosma.kinematics._kernels import fk_jacobian
 

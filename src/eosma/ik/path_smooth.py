@@ -24,8 +24,8 @@ another branch.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
 
+from eosma._jit import njit, prange
 from eosma._loops import copy_mat, copy_vec
 from eosma.ik.lm_kernels import converge, residual_set
 from eosma.kinematics._kernels import fk_jacobian

@@ -16,7 +16,8 @@ import os
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from eosma._jit import njit
 
 
 class ChainArrays(NamedTuple):

@@ -16,8 +16,8 @@ through an object-mode callback (a few µs per population, nothing per individua
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, objmode
 
+from eosma._jit import njit, objmode
 from eosma.checks import real_array
 from eosma.objectives.ik_kernel import (
     IK_BI_EULER,

@@ -4,8 +4,8 @@ a whole population, by the forward kinematics kernels."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.kinematics._kernels import euler_eq26, fk_population, rotation_angle
 
 IK_POSITION = 1  # Eq. 29

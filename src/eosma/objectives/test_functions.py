@@ -4,7 +4,8 @@
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from eosma._jit import njit
 
 SPHERE = 20
 RASTRIGIN = 21

@@ -40,8 +40,8 @@ sibling EOSMA code:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import copy_mat, copy_vec
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec

@@ -31,8 +31,8 @@ Other choices are those of :mod:`eosma.optim.eosma` (log10 weights, SF once per 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale

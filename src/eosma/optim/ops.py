@@ -7,8 +7,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.objectives.dispatch import evaluate, evaluate_multi
 from eosma.optim.rng import rand, randn
 

@@ -6,8 +6,8 @@ boxes of half-width (max − min) / archive size (Eq. 19), roulette removal of c
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.rng import rand
 
 

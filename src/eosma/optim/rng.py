@@ -11,7 +11,8 @@ own (docs/extending.md) draws from it too.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, uint64
+
+from eosma._jit import njit, uint64
 
 _TO_UNIT = 1.0 / 9007199254740992.0  # 2**-53
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from eosma._jit import njit
 
 MARGIN = 0.05  # pycma's margin width max(1, |b|)/20 for the bounds 0 and 1 (margin_width2)
 TOL_FUN = 1e-12  # Auger & Hansen (2005): TolFun

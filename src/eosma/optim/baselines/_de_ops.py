@@ -10,8 +10,8 @@ kernels can call them inside their per-individual loops.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.rng import rand, randint, randn
 
 

@@ -33,8 +33,8 @@ removes one member at a time and recounts the occupancy after each removal, as b
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.pareto import all_finite, compact, nondominated_mask, roulette
 from eosma.optim.rng import randint
 

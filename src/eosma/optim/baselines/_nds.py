@@ -22,8 +22,8 @@ Objective values must be finite (callers leave unevaluated, +inf rows out).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.pareto import all_finite, dominates, nondominated_mask
 
 

@@ -31,8 +31,7 @@ form of the same code. Each variable mutates with probability p_m; with δ1 = (y
 
 from __future__ import annotations
 
-from numba import njit
-
+from eosma._jit import njit
 from eosma.optim.rng import rand
 
 _EPS = 1.0e-14  # Deb's code: parents closer than this are copied

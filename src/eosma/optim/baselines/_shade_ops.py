@@ -24,8 +24,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import stable_argsort
 from eosma.optim.baselines._de_ops import cauchy_positive, normal_clipped, weighted_lehmer_mean
 from eosma.optim.rng import randint

@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.rng import randint, randn
 
 

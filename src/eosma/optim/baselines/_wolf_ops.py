@@ -10,8 +10,7 @@ leaders start at the origin with fitness +inf, as in the code.
 
 from __future__ import annotations
 
-from numba import njit
-
+from eosma._jit import njit
 from eosma.optim.rng import rand
 
 

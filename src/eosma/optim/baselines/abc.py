@@ -47,8 +47,8 @@ ABC home page) unless stated:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import evaluate_budget, record_and_stop, should_stop, update_best

@@ -59,8 +59,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import MAX_POP, AlgorithmSpec

@@ -31,8 +31,8 @@ Choices where the source is silent or ambiguous:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._de_ops import rand1_bin

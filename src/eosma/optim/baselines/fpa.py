@@ -37,8 +37,8 @@ Where we depart from the code:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import first_min, levy_scalar, mantegna_sigma

@@ -33,8 +33,8 @@ bracketing of Eq. 28 and which random numbers are scalars open; the code settles
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, should_stop, update_best

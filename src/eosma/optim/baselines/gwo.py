@@ -19,8 +19,8 @@ Exchange 44974):
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._wolf_ops import gwo_move, update_leaders

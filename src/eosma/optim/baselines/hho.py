@@ -37,8 +37,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import (

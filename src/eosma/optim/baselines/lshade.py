@@ -50,8 +50,8 @@ Under eosma's contract:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import MAX_POP, AlgorithmSpec

@@ -51,8 +51,8 @@ evaluated at the start of each iteration; the last move is not evaluated).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, uint64
 
+from eosma._jit import njit, uint64
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget

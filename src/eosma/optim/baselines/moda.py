@@ -44,8 +44,8 @@ evaluated (as ``MODA.m``).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import (

@@ -47,8 +47,8 @@ Choices where the paper is silent:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._nds import first_front

@@ -35,8 +35,8 @@ the leaders do not change within an iteration, so evaluating the pack as a batch
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._grid import (

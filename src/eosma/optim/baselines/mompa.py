@@ -39,8 +39,8 @@ draw per iteration, and clipping to the box before each evaluation.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import mantegna_sigma

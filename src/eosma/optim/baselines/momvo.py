@@ -48,8 +48,8 @@ Other choices, from the same code:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget

@@ -54,8 +54,8 @@ authors' published MATLAB code (MTDE.m, version 1.0) is followed:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import MAX_ITER, MAX_POP, AlgorithmSpec
 from eosma.optim.baselines._de_ops import (

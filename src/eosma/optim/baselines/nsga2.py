@@ -40,8 +40,8 @@ removed, at most ``archive_size`` members, chosen by crowding distance when the 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._nds import (

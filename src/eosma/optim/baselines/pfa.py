@@ -40,8 +40,8 @@ Toolbox, jPFA.m) reads it:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines._swarm_ops import first_min
 from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, should_stop

@@ -56,8 +56,8 @@ in Clapeyron.jl, where not said otherwise):
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import MAX_POP, AlgorithmSpec

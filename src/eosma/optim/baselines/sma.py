@@ -36,8 +36,8 @@ W's log term is :func:`slime_weight_scale`, the same function as EOSMA's
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma._loops import stable_argsort
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec

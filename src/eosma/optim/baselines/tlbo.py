@@ -27,8 +27,8 @@ Choices where the source is silent or ambiguous:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import (
     clip_bounds,

@@ -28,8 +28,8 @@ unless said otherwise:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from eosma._jit import njit
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, update_best

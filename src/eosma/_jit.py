@@ -1,0 +1,139 @@
+"""numba on demand: kernels declared with this module's :func:`njit` become numba dispatchers the
+first time compiled code is needed (issue 11: a light start).
+
+``import numba`` takes 0.25–0.45 s on a 2-core machine, most of a start-up. ``import eosma`` and
+a process's first solves, which run as Python twins (:mod:`eosma._tiers`), need none of it.
+So :func:`njit` records each kernel as a :class:`Kernel` (its Python function and numba's
+options), and :func:`load_numba` (called by the first call of any kernel) imports numba,
+points its disk cache at eosma's folder (:mod:`eosma._cache`), makes every recorded kernel a
+numba dispatcher with its options, and puts the dispatchers in place of the records in every
+eosma module's namespace and in the kernels' closures. It does the same for the stand-ins
+``prange``, ``uint64`` and ``objmode``, so numba then sees its own objects, as if the modules
+had imported them from numba. Kernels declared after that are dispatchers at once. A
+:class:`Kernel` that is still held somewhere (a user's module, a registry) forwards calls and
+attributes to its dispatcher, ``_numba_type_`` among them, so numba types it as that
+dispatcher inside a user's own kernel.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import sys
+import threading
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+
+# stand-ins until numba is loaded; then numba's own
+prange: Any = range
+uint64: Any = np.uint64
+
+
+@contextlib.contextmanager
+def objmode(**_types: Any) -> Iterator[None]:
+    """numba's ``objmode`` block, as plain Python runs it."""
+    yield
+
+
+_lock = threading.RLock()
+_kernels: list[Kernel] = []
+_dispatcher_type: type | None = None  # numba's, once loaded
+
+
+class Kernel:
+    """A kernel before numba is loaded; calling it (or asking for a numba attribute) loads
+    numba, then its dispatcher answers."""
+
+    def __init__(self, func: Callable[..., Any], options: dict[str, Any]) -> None:
+        functools.update_wrapper(self, func)
+        self.py_func = func
+        self.options = options
+        self.dispatcher: Any = None
+
+    def compiled(self) -> Any:
+        """The numba dispatcher (numba loaded on first use)."""
+        if self.dispatcher is None:
+            load_numba()
+        return self.dispatcher
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        return self.compiled()(*args, **kwargs)
+
+    @property
+    def signatures(self) -> list:
+        """The compiled signatures (none before numba is loaded)."""
+        return [] if self.dispatcher is None else getattr(self.dispatcher, "signatures", [])
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.compiled(), name)
+
+    def __repr__(self) -> str:
+        return f"<eosma kernel {self.py_func.__qualname__}>"
+
+
+def njit(*args: Any, **options: Any) -> Any:
+    """numba's ``njit`` (``@njit`` or ``@njit(**options)``), deferred as the module says."""
+    if args and callable(args[0]) and not options:
+        return _declare(args[0], {})
+    return lambda func: _declare(func, options)
+
+
+def _declare(func: Callable[..., Any], options: dict[str, Any]) -> Any:
+    with _lock:
+        if _dispatcher_type is not None:
+            import numba
+
+            return numba.njit(**options)(func)
+        kernel = Kernel(func, options)
+        _kernels.append(kernel)
+        return kernel
+
+
+def loaded() -> bool:
+    """Whether numba has been loaded for eosma's kernels."""
+    return _dispatcher_type is not None
+
+
+def is_kernel(value: Any) -> bool:
+    """Whether ``value`` is one of eosma's kernels, recorded or a numba dispatcher."""
+    return isinstance(value, Kernel) or (_dispatcher_type is not None
+                                         and isinstance(value, _dispatcher_type))
+
+
+def load_numba() -> None:
+    """Import numba and make every recorded kernel its dispatcher (see the module text)."""
+    global _dispatcher_type, prange, uint64, objmode
+    with _lock:
+        if _dispatcher_type is not None:
+            return
+        import numba
+        from numba.core.dispatcher import Dispatcher
+
+        from eosma._cache import configure
+
+        configure(sys.modules["eosma"].__version__)  # before any dispatcher exists
+        for kernel in _kernels:
+            kernel.dispatcher = numba.njit(**kernel.options)(kernel.py_func)
+        swaps = {"prange": (prange, numba.prange), "uint64": (uint64, numba.uint64),
+                 "objmode": (objmode, numba.objmode)}
+        prange, uint64, objmode = numba.prange, numba.uint64, numba.objmode
+        for name, module in list(sys.modules.items()):
+            if name == "eosma" or name.startswith("eosma."):
+                _swap_names(vars(module), swaps)
+        for kernel in _kernels:
+            for cell in kernel.py_func.__closure__ or ():
+                if isinstance(cell.cell_contents, Kernel):
+                    cell.cell_contents = cell.cell_contents.compiled()
+        _dispatcher_type = Dispatcher
+
+
+def _swap_names(space: dict[str, Any], swaps: dict[str, tuple[Any, Any]]) -> None:
+    for key, value in list(space.items()):
+        if isinstance(value, Kernel):
+            space[key] = value.dispatcher
+        elif key in swaps and value is swaps[key][0]:
+            space[key] = swaps[key][1]

@@ -1,0 +1,73 @@
+"""numba on demand (eosma._jit): importing eosma loads no numba; the first compiled call makes
+every kernel a numba dispatcher, in every module that names it, with numba's own prange,
+uint64 and objmode; a kernel held from before still works, also inside a user's kernel."""
+
+import subprocess
+import sys
+
+
+def _run(code: str) -> str:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip()
+
+
+def test_import_loads_no_numba_and_kernels_wait():
+    out = _run("import sys, eosma\nfrom eosma.ik import _solver\n"
+               "print('numba' in sys.modules, type(_solver.solve_local).__name__, "
+               "_solver.solve_local.signatures)")
+    assert out == "False Kernel []"
+
+
+def test_first_compiled_call_swaps_every_name():
+    code = """if True:
+        import numpy as np
+        from eosma.ik import _solver, hybrid, lm_kernels, path_smooth
+        from eosma.kinematics import _kernels
+        from eosma.objectives import dispatch
+        from eosma.optim import rng
+        held = lm_kernels.fk_jacobian  # a Kernel, held from before the load
+        _kernels.rotation_defect(np.eye(3))  # the first compiled call
+        import numba
+        from numba.core.dispatcher import Dispatcher
+        print(isinstance(_solver.solve_local, Dispatcher),
+              lm_kernels.fk_jacobian is _kernels.fk_jacobian is held.compiled(),
+              _solver.prange is numba.prange, path_smooth.prange is numba.prange,
+              _solver.uint64 is numba.uint64, rng.uint64 is numba.uint64,
+              dispatch.objmode is numba.objmode, held.signatures == held.compiled().signatures)
+    """
+    assert _run(code) == " ".join(["True"] * 8)
+
+
+def test_a_users_kernel_may_call_a_kernel_held_from_before():
+    code = """if True:
+        import numpy as np
+        from numba import njit
+        from eosma.optim.rng import rand, stream_state  # Kernels: numba is not loaded yet
+
+        @njit
+        def draws(st, k):
+            out = np.empty(k)
+            for i in range(k):
+                out[i] = rand(st)
+            return out
+
+        a = draws(stream_state(np.random.default_rng(1)), 3)
+        b = [rand(s) for s in [stream_state(np.random.default_rng(1))] for _ in range(3)]
+        print(np.array_equal(a, b), type(rand).__name__)
+    """
+    assert _run(code) == "True Kernel"
+
+
+def test_kernels_declared_after_the_load_are_dispatchers():
+    code = """if True:
+        import eosma._jit as jit
+        jit.load_numba()
+        from numba.core.dispatcher import Dispatcher
+
+        @jit.njit(cache=False)
+        def twice(x):
+            return 2 * x
+
+        print(isinstance(twice, Dispatcher), twice(21))
+    """
+    assert _run(code) == "True 42"
