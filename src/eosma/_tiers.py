@@ -1,8 +1,9 @@
 """Kernels that run as Python until compiling them pays (issue 11: a first solve in seconds).
 
 numba compiles a kernel on its first call: about 12 s for the default IK method's local phase
-on a 2-core machine, and about 0.5 s to load it from the disk cache in a new process. A user
-who solves a handful of poses, or runs ``eosma solve`` once, waits for that and nothing else.
+on a 2-core machine, and about 1 s to import numba and load the kernel from the disk cache in a
+new process. A user who solves a handful of poses, or runs ``eosma solve`` once, would wait for
+that and nothing else.
 
 A kernel's *twin* is its own Python source (numba's ``py_func``) run by the interpreter, with
 every kernel it calls replaced by that kernel's twin. It computes the very same bits as the
@@ -12,6 +13,8 @@ compiled kernel where the source keeps to what both evaluate alike:
   numba compiles without fastmath, so LLVM neither reorders nor fuses (no FMA);
 - libm's functions through ``math`` (numba's ``np.sin``, ``np.arctan2``, … and ``math.*``
   all call the process's libm; NumPy's own ufuncs differ from it in the last bit);
+- element loops, not NumPy's array routines (NumPy's ``np.sum`` adds pairwise, numba's in
+  order; :mod:`eosma._loops` has the loops);
 - NumPy's error model (``errstate`` ignore: inf and NaN instead of exceptions) and uint64
   wrap-around (NumPy scalars), as numba's ``error_model="numpy"`` and integer types do.
 
@@ -52,6 +55,7 @@ AUTO, COMPILED, TWIN = "auto", "compiled", "twin"
 _mode = COMPILED if os.environ.get("EOSMA_TWINS", "1") == "0" else AUTO
 _twins: dict[int, tuple[AnyKernel, Callable[..., Any]]] = {}
 _globals: dict[int, dict[str, Any]] = {}
+_ready: set[int] = set()  # ids of the kernels quick() found compiled
 
 
 def twin(kernel: AnyKernel) -> Callable[..., Any]:
@@ -111,7 +115,12 @@ def quick(kernel: AnyKernel) -> Callable[..., Any]:
     a tiered solve calls on its way in (target checks), which should neither compile nor
     load anything while the solve runs as Python. A :class:`Tiered` compiles them when it
     switches (its ``then``)."""
-    if not is_kernel(kernel) or _mode == COMPILED or (_mode == AUTO and kernel.signatures):
+    if _mode == AUTO and id(kernel) in _ready:  # the fast path of a warm process
+        return kernel
+    if not is_kernel(kernel) or _mode == COMPILED:
+        return kernel
+    if _mode == AUTO and kernel.signatures:
+        _ready.add(id(kernel))  # module-level kernels: their ids stay theirs
         return kernel
     return _quiet(twin(kernel))
 
@@ -134,8 +143,11 @@ class Tiered:
         self.kernel = kernel
         self.then = then
         self.twin_seconds = 0.0
+        self._ready = False  # ran compiled: the fast path of a warm process
 
     def _twin_serves(self) -> bool:
+        if self._ready and _mode == AUTO:
+            return False
         kernel = self.kernel
         if not is_kernel(kernel) or _mode == COMPILED:
             return False  # NUMBA_DISABLE_JIT (then it is plain Python already), or forced
@@ -160,4 +172,5 @@ class Tiered:
         if isinstance(self.kernel, Kernel):
             self.kernel = self.kernel.compiled()  # calls go to the dispatcher, not through
         self.kernel(*args)
+        self._ready = True
         return True
