@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent
-_MARKERS = (b"from eosma._jit import", b"from numba import", b"import numba")
+_MARKERS = (b"from eosma._jit import njit", b"from numba import", b"import numba")
 
 
 def kernel_hash() -> str:

@@ -21,10 +21,11 @@ compiled kernel where the source keeps to what both evaluate alike:
 ``tests/ik/test_tiers.py`` checks the identity on random targets of several arms, with and
 without ``x0`` and ``q_ref``, and fails for a kernel that leaves these rules.
 
-:class:`Tiered` picks per call. It runs the twin until the twin has spent ``COMPILE_AFTER_S``
-of wall time, then calls the compiled kernel for good (loaded from numba's disk cache, or
-compiled): the rule of ski rental, with a short rent. A few solves never load numba at all
-(:mod:`eosma._jit`); a long run pays at most that second more than compiling at once.
+:class:`Tiered` picks per call. It runs the twin until the twin has spent ``LOAD_AFTER_S`` (when
+numba's disk cache holds the kernel) or ``COMPILE_AFTER_S`` (when it must be compiled) of wall
+time, then calls the compiled kernel for good: the rule of ski rental, with a short rent. A
+few solves never load numba at all (:mod:`eosma._jit`); a long run pays at most that much more
+than loading or compiling at once.
 ``EOSMA_TWINS=0`` in the environment, or :func:`compiled_only`, turns the twins off;
 :func:`twins_only` forces them.
 """
@@ -34,13 +35,16 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import sys
 import time
 import types
 from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
 
+from eosma._cache import cache_folder
 from eosma._jit import Kernel, is_kernel
 
 AnyKernel = Any  # an eosma._jit.Kernel or, once numba is loaded, its dispatcher
@@ -48,8 +52,9 @@ AnyKernel = Any  # an eosma._jit.Kernel or, once numba is loaded, its dispatcher
 # Wall seconds of twin time before the compiled kernel takes over. Measured on 200 random
 # poses per arm: the local phase's twin takes 4.4–5.8 ms per solve at the median (p95 27–74 ms)
 # against 0.04–0.08 ms compiled; compiling it takes about 12 s, loading it from the disk cache
-# about 1 s (numba's import and first dispatch included).
+# about 0.7 s (numba's import and first dispatch included).
 COMPILE_AFTER_S = 1.0
+LOAD_AFTER_S = 0.25
 
 AUTO, COMPILED, TWIN = "auto", "compiled", "twin"
 _mode = COMPILED if os.environ.get("EOSMA_TWINS", "1") == "0" else AUTO
@@ -88,6 +93,21 @@ def _module_globals(func: types.FunctionType) -> dict[str, Any]:
         for name, value in list(names.items()):
             names[name] = _swap(value)
     return names
+
+
+def _on_disk(kernel: AnyKernel) -> bool:
+    """Whether eosma's numba cache folder holds an index for ``kernel`` (then switching costs
+    numba's import and a load, not a compile). numba names the index
+    ``<file>.<qualname>-<first line>.py<version>.nbi``; if it ever names it otherwise, this says
+    False and the longer rent applies."""
+    func = kernel.py_func
+    code = func.__code__
+    pattern = f"{Path(code.co_filename).stem}.{func.__qualname__}-{code.co_firstlineno}.py*.nbi"
+    try:
+        folder = cache_folder(sys.modules["eosma"].__version__)
+        return next(folder.rglob(pattern), None) is not None
+    except (OSError, KeyError, AttributeError):
+        return False
 
 
 @contextlib.contextmanager
@@ -144,6 +164,7 @@ class Tiered:
         self.then = then
         self.twin_seconds = 0.0
         self._ready = False  # ran compiled: the fast path of a warm process
+        self._rent: float | None = None  # LOAD_AFTER_S or COMPILE_AFTER_S, looked up once
 
     def _twin_serves(self) -> bool:
         if self._ready and _mode == AUTO:
@@ -155,7 +176,9 @@ class Tiered:
             return True
         if kernel.signatures:
             return False  # compiled or loaded in this process
-        return self.twin_seconds < COMPILE_AFTER_S
+        if self._rent is None:
+            self._rent = LOAD_AFTER_S if _on_disk(kernel) else COMPILE_AFTER_S
+        return self.twin_seconds < self._rent
 
     def __call__(self, *args: Any) -> bool:
         """Run the kernel on ``args`` (it writes its outputs into them); returns whether it

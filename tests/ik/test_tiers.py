@@ -182,3 +182,31 @@ def test_first_solves_of_a_process_dispatch_no_kernel(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, env=env).stdout.strip().splitlines()[-1]
     assert out == str([(True, False)] * 4) + " False"
+
+
+def test_a_kernel_in_the_disk_cache_gets_the_short_rent(tmp_path):
+    """Tiered switches after LOAD_AFTER_S of twin time when numba's disk cache holds the
+    kernel (numba's import and a load, about 0.7 s), after COMPILE_AFTER_S when it must be
+    compiled (about 12 s for the local phase)."""
+    (tmp_path / "tiny_kernel.py").write_text(
+        "from eosma._jit import njit\n\n\n@njit(cache=True)\ndef bump(x):\n    x[0] += 1.0\n")
+    code = """if True:
+        import sys, numpy as np
+        import eosma
+        from eosma import _tiers
+        import tiny_kernel
+        tiered = _tiers.Tiered(tiny_kernel.bump)
+        assert not tiered(np.zeros(1))  # the first call runs the twin and sets the rent
+        print(tiered._rent == _tiers.LOAD_AFTER_S < _tiers.COMPILE_AFTER_S)
+        if sys.argv[1] == "compile":
+            tiny_kernel.bump(np.zeros(1))
+    """
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONPATH": str(tmp_path)}
+    env.pop("EOSMA_TWINS", None)
+
+    def short_rent(then: str) -> str:
+        return subprocess.run([sys.executable, "-c", code, then], capture_output=True,
+                              text=True, check=True, env=env).stdout.strip()
+
+    assert short_rent("compile") == "False"  # an empty cache; this run compiles it
+    assert short_rent("") == "True"
