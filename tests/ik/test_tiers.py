@@ -210,3 +210,25 @@ def test_a_kernel_in_the_disk_cache_gets_the_short_rent(tmp_path):
 
     assert short_rent("compile") == "False"  # an empty cache; this run compiles it
     assert short_rent("") == "True"
+
+
+def test_switching_to_compiled_compiles_the_target_checks():
+    """Once the local phase runs compiled, so do the checks quick() ran as twins."""
+    code = """if True:
+        import numpy as np
+        import eosma
+        from eosma import _tiers
+        from eosma.kinematics import _kernels
+        arm = eosma.get_robot("panda")
+        T = np.eye(4); T[:3, 3] = (0.4, 0.1, 0.5)
+        before = [_tiers.quick(k).__name__ for k in (_kernels.rotation_defect,
+                                                      _kernels.euler_eq26)]
+        _tiers.COMPILE_AFTER_S = _tiers.LOAD_AFTER_S = 0.0
+        assert eosma.solve_ik(arm, T, seed=0).compiled
+        after = [_tiers.is_kernel(_tiers.quick(k)) for k in (_kernels.rotation_defect,
+                                                              _kernels.euler_eq26)]
+        print(before, after)
+    """
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "['run', 'run'] [True, True]"

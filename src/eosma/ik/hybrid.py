@@ -60,7 +60,7 @@ from eosma.ik import _solver
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
 from eosma.kinematics import Chain
-from eosma.kinematics._kernels import rotation_defect
+from eosma.kinematics._kernels import euler_eq26, rotation_defect
 
 NAME = "EOSMA-LM"
 MULTISTART = "MULTISTART-LM"  # the same local phase from random starts only (a baseline)
@@ -80,9 +80,19 @@ NULL_GAIN = 0.1
 SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
 JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
+
+
+def _compile_target_checks() -> None:
+    """Compile the target checks that :func:`~eosma._tiers.quick` runs as twins until then
+    (a matrix's rotation, the Eq. 26 angles of one matrix)."""
+    T = np.eye(4)
+    rotation_defect(T)
+    euler_eq26(T, np.empty(3))
+
+
 # One target's local phase: as its Python twin for a process's first solves (eosma._tiers);
-# the target check compiled with it
-_LOCAL = Tiered(_solver.solve_local, then=lambda: rotation_defect(np.eye(4)))
+# the target checks are compiled with it
+_LOCAL = Tiered(_solver.solve_local, then=_compile_target_checks)
 
 _FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
                _solver.FROM_NAMED: "named", _solver.FROM_LOCAL: "local",
