@@ -35,7 +35,8 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     the paper's Eq. 30, ``w1``, ``w2``, ``penalty`` with ``q_ref`` (Eq. 31), ``pop_size``,
     ``max_iter``, ``max_nfev``, ``target_fitness``, ``x0`` and the algorithm's parameters.
 
-    ``time_s`` is the wall time of the whole call, ``kernel_time_s`` the compiled part.
+    ``time_s`` is the wall time of the whole call, ``kernel_time_s`` the solver's part
+    (``compiled`` False: it ran as Python, as a process's first solves do).
     """
     t0 = time.perf_counter()
     res = solve_with(get_ik_method(method), get_robot(robot), target, **keywords)
