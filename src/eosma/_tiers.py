@@ -13,6 +13,8 @@ compiled kernel where the source keeps to what both evaluate alike:
   numba compiles without fastmath, so LLVM neither reorders nor fuses (no FMA);
 - libm's functions through ``math`` (numba's ``np.sin``, ``np.arctan2``, … and ``math.*``
   all call the process's libm; NumPy's own ufuncs differ from it in the last bit);
+- ``x * x``, not ``x ** 2`` (numba compiles the product; NumPy's scalar power calls libm's
+  ``pow``, which misses it in the last bit about once in a thousand);
 - element loops, not NumPy's array routines (NumPy's ``np.sum`` adds pairwise, numba's in
   order; :mod:`eosma._loops` has the loops);
 - NumPy's error model (``errstate`` ignore: inf and NaN instead of exceptions) and uint64

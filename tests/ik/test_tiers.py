@@ -232,3 +232,47 @@ def test_switching_to_compiled_compiles_the_target_checks():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "['run', 'run'] [True, True]"
+
+
+# NumPy routines whose Python result can differ from numba's compiled one in the last bit
+_NOT_IN_TWINS = {"sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "exp", "log",
+                 "log1p", "expm1", "power", "hypot", "sum", "dot", "mean", "prod", "cumsum",
+                 "linalg", "matmul", "einsum", "norm"}
+
+
+def _reachable(kernel):
+    """The Python functions of every kernel that ``kernel`` calls, transitively."""
+    import ast
+    import inspect
+    import textwrap
+
+    seen, todo = {}, [kernel]
+    while todo:
+        func = todo.pop().py_func
+        if func in seen:
+            continue
+        seen[func] = tree = ast.parse(textwrap.dedent(inspect.getsource(func)))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Name) and _tiers.is_kernel(func.__globals__.get(node.id)):
+                todo.append(func.__globals__[node.id])
+    return seen
+
+
+def test_the_twinned_kernels_keep_the_rules():
+    """Every kernel the local phase reaches keeps to the rules of eosma._tiers that a random
+    test catches only rarely: no NumPy routine that Python evaluates otherwise, no power but
+    of 2.0 (x ** 2 is x·x compiled and pow(x, 2) as Python: 162 of 200,000 squares differ)."""
+    import ast
+
+    found = _reachable(hybrid._solver.solve_local)
+    assert {"converge", "fk_jacobian", "residual", "euler_eq26", "rand"} <= \
+        {f.__name__ for f in found}
+    for func, tree in found.items():
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
+                    and node.value.id == "np":
+                assert node.attr not in _NOT_IN_TWINS, (func.__qualname__, node.attr)
+            if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Pow):
+                base = node.left
+                assert isinstance(base, ast.Constant) and base.value == 2.0, (
+                    func.__qualname__, ast.unparse(node))

@@ -282,7 +282,8 @@ def _finish(frames, jtypes, lb, ub, targets, use_rot, tol, q_ref, null_gain, bud
         for c in range(4):  # euler_eq26 (a read-only argument would be a second one)
             T[r, c] = targets[0, r, c]
     euler_eq26(T, eb)
-    stats[EQ30] = np.sqrt((ea[0] - eb[0]) ** 2 + (ea[1] - eb[1]) ** 2 + (ea[2] - eb[2]) ** 2)
+    d0, d1, d2 = ea[0] - eb[0], ea[1] - eb[1], ea[2] - eb[2]  # x·x, as numba compiles x ** 2
+    stats[EQ30] = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
     stats[STATUS] = status
     within = True
     for j in range(n):
