@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from numba import njit
 
 from eosma import _tiers, get_robot, solve_ik, solve_ik_batch
@@ -276,3 +278,25 @@ def test_the_twinned_kernels_keep_the_rules():
                 base = node.left
                 assert isinstance(base, ast.Constant) and base.value == 2.0, (
                     func.__qualname__, ast.unparse(node))
+
+
+@given(st.data())
+@settings(suppress_health_check=[HealthCheck.too_slow])
+def test_twin_equals_compiled_on_drawn_solves(data):
+    """Random settings as well as random poses (HYPOTHESIS_PROFILE=long for a longer search):
+    an arm, a target kind, tol, max_failures, q_ref, x0 and null_gain."""
+    chain = get_robot(data.draw(st.sampled_from(["panda", "iiwa14", "paper7dof"])))
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    q, targets = _targets(chain, rng)
+    target = targets[data.draw(st.integers(0, 2))]
+    kw = {"seed": data.draw(st.integers(0, 2**62)),
+          "tol": data.draw(st.floats(1e-12, 1e-3)),
+          "max_failures": data.draw(st.integers(1, 30))}
+    if data.draw(st.booleans()):
+        kw["q_ref"] = np.clip(q + rng.normal(0, 0.5, chain.dof), chain.lower, chain.upper)
+    if data.draw(st.booleans()):
+        kw["x0"] = chain.random_q(rng)
+    if data.draw(st.booleans()):
+        kw["null_gain"] = data.draw(st.floats(0.0, 1.0))
+    as_twin, compiled = _both(chain, target, **kw)
+    assert _fields(as_twin) == _fields(compiled)
