@@ -46,7 +46,6 @@ from typing import Any, cast
 
 import numpy as np
 
-from eosma._cache import cache_folder
 from eosma._jit import Kernel, is_kernel
 
 AnyKernel = Any  # an eosma._jit.Kernel or, once numba is loaded, its dispatcher
@@ -106,8 +105,7 @@ def _on_disk(kernel: AnyKernel) -> bool:
     code = func.__code__
     pattern = f"{Path(code.co_filename).stem}.{func.__qualname__}-{code.co_firstlineno}.py*.nbi"
     try:
-        folder = cache_folder(sys.modules["eosma"].__version__)
-        return next(folder.rglob(pattern), None) is not None
+        return next(Path(sys.modules["eosma"].CACHE_FOLDER).rglob(pattern), None) is not None
     except (OSError, KeyError, AttributeError):
         return False
 

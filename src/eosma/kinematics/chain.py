@@ -9,6 +9,7 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eosma._tiers import quick
 from eosma.checks import real_array
 from eosma.kinematics import _kernels
 
@@ -37,10 +38,8 @@ def _transform(T, what: str) -> np.ndarray:
     arr = real_array(T, what)
     if arr.shape != (4, 4):
         raise ValueError(f"{what} must be a 4×4 transform, got shape {arr.shape}")
-    # rotation_defect's Python original: a robot built at import time dispatches no kernel
-    # (under NUMBA_DISABLE_JIT the kernel is that original itself)
-    defect = getattr(_kernels.rotation_defect, "py_func", _kernels.rotation_defect)
-    if not defect(arr) <= ROTATION_TOL or not np.array_equal(
+    # as a twin until compiled: a robot built at import time dispatches no kernel
+    if not quick(_kernels.rotation_defect)(arr) <= ROTATION_TOL or not np.array_equal(
             arr[3], [0.0, 0.0, 0.0, 1.0]):
         raise ValueError(f"{what} must be a rigid transform: a rotation block and the last "
                          "row 0 0 0 1")
