@@ -238,7 +238,7 @@ def solve_global(frames, jtypes, lb, ub, targets, use_rot, tol, x0, q_ref, named
     for g in range(budget[B_GLOBAL]):
         problem = (np.int64(IK_POSE_GEODESIC if use_rot else IK_POSITION), np.int64(1),
                    ChainArrays(frames, jtypes), targets[g % targets.shape[0]], weights,
-                   weights[:0], np.int64(0))
+                   weights[:0])
         attempt_stream(root, index, first_stream + g, st)
         for i in range(X0.shape[0]):
             for j in range(n):

@@ -188,25 +188,6 @@ def fk_population(frames: np.ndarray, jtypes: np.ndarray, X: np.ndarray, A: np.n
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def fk_batch(frames: np.ndarray, jtypes: np.ndarray, Q: np.ndarray) -> np.ndarray:
-    """Poses of every row of ``Q`` (P, n) as a (P, 4, 4) array of homogeneous matrices.
-
-    Uses :func:`fk_population`, the kernel the objectives use, so that reported errors and
-    fitness agree to the last bit.
-    """
-    P = Q.shape[0]
-    A = np.empty((12, P))
-    fk_population(frames, jtypes, Q, A)
-    out = np.zeros((P, 4, 4))
-    for k in range(P):
-        for r in range(3):
-            for c in range(4):
-                out[k, r, c] = A[4 * r + c, k]
-        out[k, 3, 3] = 1.0
-    return out
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
 def _atan_ratio(num: float, den: float) -> float:
     """One-argument ``arctan(num / den)`` as the paper writes it, defined where ``den == 0``."""
     if den != 0.0:

@@ -210,10 +210,18 @@ class Chain:
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     def fk(self, q: np.ndarray | Sequence[float]) -> np.ndarray:
-        """Pose(s) of the end effector: (n,) → (4, 4), (P, n) → (P, 4, 4)."""
+        """Pose(s) of the end effector: (n,) → (4, 4), (P, n) → (P, 4, 4).
+
+        By :func:`~eosma.kinematics._kernels.fk_population`, the kernel the objectives use,
+        so that reported errors and fitness agree to the last bit (and a first call compiles
+        nothing an IK objective does not need)."""
         arr = self.check_q(q)
         Q = np.ascontiguousarray(np.atleast_2d(arr))
-        out = _kernels.fk_batch(self.frames, self.joint_types, Q)
+        A = np.empty((12, Q.shape[0]))
+        _kernels.fk_population(self.frames, self.joint_types, Q, A)
+        out = np.zeros((Q.shape[0], 4, 4))
+        out[:, :3, :] = A.reshape(3, 4, -1).transpose(2, 0, 1)
+        out[:, 3, 3] = 1.0
         return out[0] if arr.ndim == 1 else out
 
     def random_q(self, rng: np.random.Generator, size: int | None = None) -> np.ndarray:

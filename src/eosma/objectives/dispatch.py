@@ -1,8 +1,10 @@
 """Compiled objective dispatch: every algorithm evaluates a problem through this module.
 
-A problem is a plain tuple that numba can type and cache (see :class:`~eosma.objectives.Problem`)::
+A problem is a plain tuple that numba can type and cache (see :class:`~eosma.objectives.Problem`),
+in one of two layouts::
 
-    (kind, n_obj, chain, target, params, vec, key)
+    (kind, n_obj, chain, target, params, ref)   # IK_RECORD: an IK kind of ik_kernel
+    (kind, n_obj, shift, key)                   # a test function, or PYTHON with its key
 
 with ``chain`` one :class:`~eosma.kinematics._kernels.ChainArrays` record (frames, joint
 types).
@@ -11,6 +13,11 @@ Algorithms call :func:`evaluate` (single objective) or :func:`evaluate_multi` on
 population at once. Numba cannot cache a kernel that receives a function as an argument, so
 the objective is chosen by ``kind`` inside one compiled dispatcher instead; Python callables go
 through an object-mode callback (a few µs per population, nothing per individual).
+
+The two layouts have different lengths, and numba prunes a branch on ``len(problem)`` before
+it types the function: a kernel compiled for an IK problem compiles neither the test functions
+nor the object-mode callback (about 2 s of a first EOSMA compile, issue 11), and one compiled
+for the others compiles no kinematics.
 """
 
 from __future__ import annotations
@@ -19,17 +26,11 @@ import numpy as np
 
 from eosma._jit import njit, objmode
 from eosma.checks import real_array
-from eosma.objectives.ik_kernel import (
-    IK_BI_EULER,
-    IK_BI_GEODESIC,
-    IK_POSE_EULER,
-    IK_POSE_GEODESIC,
-    IK_POSITION,
-    ik_batch,
-)
+from eosma.objectives.ik_kernel import ik_batch
 from eosma.objectives.test_functions import test_function_value
 
 PYTHON = 0  # a Python callable, through an object-mode callback
+IK_RECORD = 6  # the length of an IK problem's record; the others have 4
 
 _CALLBACKS: dict[int, object] = {}
 
@@ -48,33 +49,33 @@ def _python_objective(key: int, X: np.ndarray, F: np.ndarray) -> None:
 @njit(cache=True, error_model="numpy")
 def evaluate(problem, X, f):
     """Single-objective values of every row of X (P, D) into f (P,)."""
-    kind = problem[0]
     P = X.shape[0]
+    if len(problem) == IK_RECORD:
+        ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X,
+                 f.reshape((P, 1)))
+        return
+    kind = problem[0]
     if kind == PYTHON:
-        key = problem[6]
+        key = problem[3]
         F = f.reshape((P, 1))
         with objmode():
             _python_objective(key, X, F)
         return
-    if kind == IK_POSITION or kind == IK_POSE_EULER or kind == IK_POSE_GEODESIC:
-        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], X, f.reshape((P, 1)))
-        return
     for i in range(P):
-        f[i] = test_function_value(kind, X[i], problem[5])
+        f[i] = test_function_value(kind, X[i], problem[2])
 
 
 @njit(cache=True, error_model="numpy")
 def evaluate_multi(problem, X, F):
     """Objective vectors of every row of X (P, D) into F (P, M)."""
-    kind = problem[0]
     P = X.shape[0]
-    if kind == PYTHON:
-        key = problem[6]
+    if len(problem) == IK_RECORD:
+        ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X, F)
+        return
+    if problem[0] == PYTHON:
+        key = problem[3]
         with objmode():
             _python_objective(key, X, F)
-        return
-    if kind == IK_BI_EULER or kind == IK_BI_GEODESIC:
-        ik_batch(kind, problem[2], problem[3], problem[4], problem[5], X, F)
         return
     f = np.empty(P)
     evaluate(problem, X, f)

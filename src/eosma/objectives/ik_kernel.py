@@ -20,7 +20,9 @@ BI_KINDS = (IK_BI_EULER, IK_BI_GEODESIC)
 P_W1, P_W2, P_PENALTY, P_EULER = 0, 1, 2, 3
 
 
-@njit(cache=True, error_model="numpy")
+# Inlined into evaluate and evaluate_multi, its callers: one compiled library fewer under every
+# algorithm (about 1 s less CPU for a first EOSMA compile, no slower to run; issue 11).
+@njit(cache=True, error_model="numpy", inline="always")
 def ik_batch(kind, chain, target, params, ref, X, F):
     """IK errors of every row of X: F[:, 0] = Eq. 29 position error, and F[:, 1] the Eq. 30
     Euler error or the geodesic angle (kinds ``*_EULER`` / ``*_GEODESIC``). With ``F`` of one

@@ -13,12 +13,14 @@ import numpy as np
 from eosma.checks import real_array
 from eosma.kinematics._kernels import ChainArrays
 from eosma.objectives import dispatch
+from eosma.objectives.ik_kernel import BI_KINDS, SINGLE_KINDS
 from eosma.objectives.test_functions import DEFAULT_BOUNDS, TEST_FUNCTIONS
 
 _EMPTY_FRAMES = np.zeros((1, 3, 4))
 _EMPTY_INT = np.zeros(0, dtype=np.int64)
 _EMPTY_TARGET = np.zeros((3, 4))
 _EMPTY = np.zeros(0)
+IK_KINDS = frozenset(SINGLE_KINDS + BI_KINDS)
 _keys = itertools.count(1)
 _lock = threading.Lock()
 
@@ -92,10 +94,13 @@ class Problem:
         return cls(kind=kind, lower=np.full(dim, -b), upper=np.full(dim, b), vec=vec, name=name)
 
     def as_tuple(self, key: int = 0) -> tuple:
-        """The numba-typed record that compiled algorithms receive."""
-        return (np.int64(self.kind), np.int64(self.n_obj),
-                ChainArrays(self.frames, self.joint_types), self.target, self.params, self.vec,
-                np.int64(key))
+        """The numba-typed record that compiled algorithms receive (its two layouts:
+        :mod:`eosma.objectives.dispatch`); ``key`` names a Python callback."""
+        if self.kind in IK_KINDS:
+            return (np.int64(self.kind), np.int64(self.n_obj),
+                    ChainArrays(self.frames, self.joint_types), self.target, self.params,
+                    self.vec)
+        return np.int64(self.kind), np.int64(self.n_obj), self.vec, np.int64(key)
 
     def bind(self) -> _Bound:
         """Context manager yielding the compiled record; registers a Python callback if any."""

@@ -2,7 +2,10 @@
 ``numpy.random.Generator``.
 
 Inside numba, a NumPy Generator draw costs about 6 ns (an indirect call per number); this
-inlined generator costs about 1 ns, and a solve draws half a million numbers. Every kernel
+generator costs about 1 ns, and a solve draws half a million numbers. Its functions are small
+kernels that LLVM inlines where they are called; numba's own inlining (``inline="always"``)
+ran no faster (the paper's scenario 2: 52.6–53.4 ms a run either way) and made a first EOSMA
+compile about 2 s of CPU longer (10.3 vs 12.0 s for ``eosma demo``, issue 11). Every kernel
 gets its state from the run's Generator (:func:`stream_state`), so one seed still fixes
 everything, and the same seed gives the same numbers in any process. Public: a kernel of your
 own (docs/extending.md) draws from it too.
@@ -25,12 +28,12 @@ def stream_state(rng: np.random.Generator) -> np.ndarray:
     return state
 
 
-@njit(inline="always")
+@njit(cache=True)
 def _rotl(x, k):
     return (x << uint64(k)) | (x >> uint64(64 - k))
 
 
-@njit(inline="always")
+@njit(cache=True)
 def next_u64(st):
     s0, s1, s2, s3 = st[0], st[1], st[2], st[3]
     result = _rotl(s0 + s3, 23) + s0
@@ -45,19 +48,19 @@ def next_u64(st):
     return result
 
 
-@njit(inline="always")
+@njit(cache=True)
 def rand(st):
     """Uniform in [0, 1)."""
     return float(next_u64(st) >> uint64(11)) * _TO_UNIT
 
 
-@njit(inline="always")
+@njit(cache=True)
 def uniform(st, lo, hi):
     """Uniform in [lo, hi)."""
     return lo + (hi - lo) * rand(st)
 
 
-@njit(inline="always")
+@njit(cache=True)
 def randint(st, n):
     """Uniform integer in [0, n) (n < 2**53)."""
     k = int(rand(st) * n)
