@@ -1,0 +1,67 @@
+"""The objective dispatch's two record layouts (issue 11): a kernel compiled for an IK problem
+compiles neither the test functions nor the object-mode callback, and one compiled for a test
+function compiles no kinematics; both layouts still evaluate what they did."""
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from eosma import get_robot
+from eosma.ik import ik_problem
+from eosma.objectives import Problem, dispatch
+
+
+def test_the_layouts_differ_in_length_for_the_compiled_branch():
+    arm = get_robot("panda")
+    ik = ik_problem(arm, arm.fk(arm.random_q(np.random.default_rng(0))), mode="pose")
+    assert len(ik.as_tuple()) == dispatch.IK_RECORD
+    assert len(Problem.test_function("sphere", 3).as_tuple()) != dispatch.IK_RECORD
+    assert len(Problem.from_callable(lambda X: X.sum(1), [0.0], [1.0]).as_tuple()) \
+        != dispatch.IK_RECORD
+
+
+def test_each_layout_evaluates_its_objective():
+    arm = get_robot("iiwa14")
+    rng = np.random.default_rng(4)
+    q = arm.random_q(rng, 5)
+    pose = arm.fk(q[0])
+    f = ik_problem(arm, pose, mode="position")(q)
+    assert f[0] == 0.0
+    assert np.allclose(f[1:], np.linalg.norm(arm.fk(q[1:])[:, :3, 3] - pose[:3, 3], axis=1),
+                       rtol=0, atol=1e-15)
+    X = rng.uniform(-1, 1, (4, 3))
+    assert np.array_equal(Problem.test_function("sphere", 3)(X), (X * X).sum(1))
+    assert np.array_equal(Problem.from_callable(lambda Y: Y[:, 0] * 2.0, [-1.0] * 3,
+                                                [1.0] * 3)(X), X[:, 0] * 2.0)
+
+
+@pytest.mark.slow
+def test_an_ik_problem_compiles_only_the_kinematics(tmp_path):
+    """With an empty cache: evaluating an IK problem compiles ``evaluate`` once (no lifted
+    object-mode block) and no test function; a test function compiles no FK."""
+    script = (
+        "import numpy as np, eosma\n"
+        "from numba.core import event\n"
+        "from eosma.ik import ik_problem\n"
+        "from eosma.objectives import Problem\n"
+        "names = []\n"
+        "class L(event.Listener):\n"
+        "    def on_start(self, ev): names.append(ev.data['dispatcher'].py_func.__name__)\n"
+        "    def on_end(self, ev): pass\n"
+        "arm = eosma.get_robot('panda')\n"
+        "T = np.eye(4); T[:3, 3] = 0.4\n"
+        "problem = ik_problem(arm, T, mode='pose')\n"
+        "with event.install_listener('numba:compile', L()):\n"
+        "    problem(np.zeros((3, 7)))\n"
+        "print(names.count('evaluate'), int('test_function_value' in names), "
+        "int('fk_population' in names))\n"
+        "names.clear()\n"
+        "with event.install_listener('numba:compile', L()):\n"
+        "    Problem.test_function('rastrigin', 4)(np.zeros((3, 4)))\n"
+        "print(int('test_function_value' in names), int('fk_population' in names))\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
+    assert out.stdout.split() == ["1", "0", "1", "1", "0"]
