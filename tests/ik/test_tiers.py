@@ -102,6 +102,15 @@ def test_quick_kernels_agree_with_the_compiled_ones():
         with _tiers.compiled_only():
             assert checks == (pose_matrix_problem(M), rotation_defect(M))
             assert angles.tobytes() == euler_eq26(M).tobytes()
+    for r, c, value in ((1, 2, np.nan), (3, 3, np.inf), (3, 0, 1e-3), (3, 3, 2.0)):
+        M = np.eye(4)
+        M[r, c] = value
+        with _tiers.twins_only():
+            problem = pose_matrix_problem(M)
+        with _tiers.compiled_only():
+            assert problem == pose_matrix_problem(M)
+        assert problem == ("contains NaN or inf" if not np.isfinite(value)
+                           else "last row must be (0, 0, 0, 1)")
 
 
 def test_the_rules_twins_keep_are_needed():
@@ -223,17 +232,16 @@ def test_switching_to_compiled_compiles_the_target_checks():
         from eosma.kinematics import _kernels
         arm = eosma.get_robot("panda")
         T = np.eye(4); T[:3, 3] = (0.4, 0.1, 0.5)
-        before = [_tiers.quick(k).__name__ for k in (_kernels.rotation_defect,
-                                                      _kernels.euler_eq26)]
+        checks = (_kernels.rotation_defect, _kernels.pose_fault, _kernels.euler_eq26)
+        before = [_tiers.quick(k).__name__ for k in checks]
         _tiers.COMPILE_AFTER_S = _tiers.LOAD_AFTER_S = 0.0
         assert eosma.solve_ik(arm, T, seed=0).compiled
-        after = [_tiers.is_kernel(_tiers.quick(k)) for k in (_kernels.rotation_defect,
-                                                              _kernels.euler_eq26)]
+        after = [_tiers.is_kernel(_tiers.quick(k)) for k in checks]
         print(before, after)
     """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
-    assert out == "['run', 'run'] [True, True]"
+    assert out == "['run', 'run', 'run'] [True, True, True]"
 
 
 # NumPy routines whose Python result can differ from numba's compiled one in the last bit

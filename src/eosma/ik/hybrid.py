@@ -60,7 +60,7 @@ from eosma.ik import _solver
 from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
 from eosma.kinematics import Chain
-from eosma.kinematics._kernels import euler_eq26, rotation_defect
+from eosma.kinematics._kernels import euler_eq26, pose_fault, rotation_defect
 
 NAME = "EOSMA-LM"
 MULTISTART = "MULTISTART-LM"  # the same local phase from random starts only (a baseline)
@@ -84,9 +84,10 @@ BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
 
 def _compile_target_checks() -> None:
     """Compile the target checks that :func:`~eosma._tiers.quick` runs as twins until then
-    (a matrix's rotation, the Eq. 26 angles of one matrix)."""
+    (a matrix's rotation, a pose matrix, the Eq. 26 angles of one matrix)."""
     T = np.eye(4)
     rotation_defect(T)
+    pose_fault(T, 1e-5)
     euler_eq26(T, np.empty(3))
 
 
@@ -140,7 +141,7 @@ def joint_rows(chain: Chain, q, name: str, count: int | None = None) -> np.ndarr
     shape, NaN or inf."""
     n = chain.dof
     if q is None:
-        return np.zeros((0, n))
+        return _no_rows(n)
     arr = np.array(real_array(q, name), order="C", ndmin=1)
     shapes = f"({n},)" if count is None else f"({n},) or ({count}, {n})"
     if arr.shape == (n,):
@@ -148,6 +149,12 @@ def joint_rows(chain: Chain, q, name: str, count: int | None = None) -> np.ndarr
     elif count is None or arr.shape != (count, n):
         raise ValueError(f"{name} must have shape {shapes} for {chain.name}, got {arr.shape}")
     return arr
+
+
+@lru_cache(maxsize=64)
+def _no_rows(n: int) -> np.ndarray:
+    """The (0, n) rows of an absent x0 or q_ref (shared: nothing can be written into them)."""
+    return np.zeros((0, n))
 
 
 _TOL = Param(TOL, 0, low_open=True)
@@ -202,7 +209,14 @@ def _budget(max_failures: int, global_phase: bool = True) -> np.ndarray:
 
 def settings(tol: float, max_failures: int, null_gain: float, use_rot: bool,
              global_phase: bool = True) -> dict[str, Any]:
-    """Everything EOSMA-LM (or, without ``global_phase``, MULTISTART-LM) runs with."""
+    """Everything EOSMA-LM (or, without ``global_phase``, MULTISTART-LM) runs with (a dict of
+    the caller's own)."""
+    return dict(_settings(tol, max_failures, null_gain, use_rot, global_phase))
+
+
+@lru_cache(maxsize=64)
+def _settings(tol: float, max_failures: int, null_gain: float, use_rot: bool,
+              global_phase: bool) -> dict[str, Any]:
     budget = _budget(max_failures, global_phase)
     return {"method": NAME if global_phase else MULTISTART,
             "mode": "pose" if use_rot else "position", "tol": tol,
@@ -263,12 +277,17 @@ def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: f
         return bad
     status = int(stats[_solver.STATUS])
     if status in _FOUND_FROM:
-        what = "position and rotation errors" if use_rot else "position error"
-        return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
+        return _found(status, tol, use_rot)
     pos, ang = stats[_solver.POS], stats[_solver.ROT]
     errors = f"errors {pos:.3g} m, {ang:.3g} rad" if use_rot else f"position error {pos:.3g} m"
     return (f"{errors} not within {tol:g} after {int(stats[_solver.ATTEMPTS])} attempts"
             + beyond_reach(chain, target_position))
+
+
+@lru_cache(maxsize=256)
+def _found(status: int, tol: float, use_rot: bool) -> str:
+    what = "position and rotation errors" if use_rot else "position error"
+    return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
 
 
 def _pose_row(target) -> tuple[np.ndarray, bool]:

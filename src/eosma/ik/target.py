@@ -11,8 +11,7 @@ import numpy as np
 
 from eosma._tiers import quick
 from eosma.checks import real_array
-from eosma.kinematics import Chain, euler_eq26, euler_to_matrix
-from eosma.kinematics._kernels import rotation_defect
+from eosma.kinematics import Chain, _kernels, euler_eq26, euler_to_matrix
 from eosma.kinematics.orientation import EQ26_BOUND, check_eq26, eq26_rotations
 from eosma.kinematics.pose import ROTATION_TOL, Pose
 from eosma.objectives import Problem, ik_objective
@@ -77,18 +76,17 @@ def beyond_reach(chain: Chain, position: np.ndarray) -> str:
             f"{chain.reach:.3f} m")
 
 
-def pose_matrix_problem(T: np.ndarray, defect=None) -> str | None:
-    """Why a 4×4 array is not a homogeneous pose (NaN or inf, no rotation block, a wrong last
-    row), or None when it is one. ``defect``: the rotation check, by default
-    :func:`~eosma.kinematics._kernels.rotation_defect` as :func:`~eosma._tiers.quick` gives
-    it (a batch passes the compiled kernel)."""
-    if not np.isfinite(T).all():
-        return "contains NaN or inf"
-    if not (defect or quick(rotation_defect))(T) <= ROTATION_TOL:
-        return "the upper-left 3×3 block is not a rotation"
-    if T[3, 0] != 0.0 or T[3, 1] != 0.0 or T[3, 2] != 0.0 or T[3, 3] != 1.0:
-        return "last row must be (0, 0, 0, 1)"
-    return None
+_POSE_FAULTS = {_kernels.POSE_OK: None, _kernels.POSE_NOT_FINITE: "contains NaN or inf",
+                _kernels.POSE_NOT_ROTATION: "the upper-left 3×3 block is not a rotation",
+                _kernels.POSE_LAST_ROW: "last row must be (0, 0, 0, 1)"}
+
+
+def pose_matrix_problem(T: np.ndarray, fault=None) -> str | None:
+    """Why a 4×4 float array is not a homogeneous pose (NaN or inf, no rotation block, a wrong
+    last row), or None when it is one. ``fault``: the check, by default
+    :func:`~eosma.kinematics._kernels.pose_fault` as :func:`~eosma._tiers.quick` gives it (a
+    batch passes the compiled kernel)."""
+    return _POSE_FAULTS[(fault or quick(_kernels.pose_fault))(T, ROTATION_TOL)]
 
 
 def as_target(target) -> Target:
@@ -153,7 +151,7 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
     reasons: list[str | None] = [None] * rows.shape[0]
     if arr.ndim == 3:
         for i in range(rows.shape[0]):
-            problem = pose_matrix_problem(arr[i], rotation_defect)
+            problem = pose_matrix_problem(arr[i], _kernels.pose_fault)
             reasons[i] = None if problem is None else f"the target matrix: {problem}"
     else:
         finite = np.isfinite(arr).all(axis=1)
