@@ -52,7 +52,8 @@ class Problem:
         upper = real_array(self.upper, "upper bounds", finite=False).reshape(-1)
         check_bounds(lower, upper)
         # One array layout for every problem (C order, read-only, fixed ranks), so numba
-        # compiles each kernel once for all kinds of problem.
+        # compiles each kernel once for all IK kinds and once for all the others (the two
+        # record layouts of eosma.objectives.dispatch).
         arrays = {"lower": (lower, np.float64, 1), "upper": (upper, np.float64, 1),
                   "frames": (self.frames, np.float64, 3),
                   "joint_types": (self.joint_types, np.int64, 1),
