@@ -55,7 +55,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     print("  eosma EOSMA:    the paper's method, scenario 2, Eq. 31 penalty w = 1e-15 from θ1")
     print("  eosma EOSMA-LM: eosma's hybrid, the rotation Rx(0)·Ry(0)·Rz(0) = I, closest solution "
           "by null-space descent towards θ1")
-    print("  (a first run compiles the paper's EOSMA, 8–10 s on 2 cores; later runs load it)",
+    print("  (a first run compiles the paper's EOSMA, 6–12 s on 2 cores; later runs load it)",
           flush=True)
     runs = [("EOSMA", solve_ik(chain, DEMO_TARGET, mode="pose", method="EOSMA", metric="euler",
                                seed=args.seed, penalty=1e-15, q_ref=start)),
