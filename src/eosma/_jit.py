@@ -93,11 +93,6 @@ def _declare(func: Callable[..., Any], options: dict[str, Any]) -> Any:
         return kernel
 
 
-def loaded() -> bool:
-    """Whether numba has been loaded for eosma's kernels."""
-    return _dispatcher_type is not None
-
-
 def is_kernel(value: Any) -> bool:
     """Whether ``value`` is one of eosma's kernels, recorded or a numba dispatcher."""
     return isinstance(value, Kernel) or (_dispatcher_type is not None

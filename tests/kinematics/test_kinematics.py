@@ -142,3 +142,30 @@ def test_fk_rejects_bad_joint_vectors(arm):
 def test_unknown_robot_lists_the_known_ones():
     with pytest.raises(ValueError, match="paper7dof"):
         get_robot("ur5e-typo")
+
+
+def test_from_dh_checks_base_and_tool_are_rigid():
+    """Random rigid transforms are taken as base and tool; a scaled or reflected rotation block
+    or a last row other than 0 0 0 1 is a clear error naming which."""
+    rng = np.random.default_rng(12)
+    for _ in range(20):
+        T = np.eye(4)
+        Q = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+        T[:3, :3] = Q * np.sign(np.linalg.det(Q))
+        T[:3, 3] = rng.uniform(-1, 1, 3)
+        chain = Chain.from_dh("ok", [0.1], [0.0], [0.0], lower=[-1], upper=[1], base=T, tool=T)
+        link = np.eye(4)
+        link[0, 3] = 0.1  # the DH link at θ = 0: Tx(a)
+        assert np.allclose(chain.fk([0.0]), T @ link @ T, rtol=0, atol=1e-12)
+        bad = T.copy()
+        kind = rng.integers(3)
+        if kind == 0:
+            bad[:3, :3] *= 1.0 + rng.uniform(1e-3, 0.5)
+        elif kind == 1:
+            bad[:3, 0] *= -1.0
+        else:
+            bad[3, rng.integers(4)] += rng.uniform(0.1, 1.0)
+        for where in ("base", "tool"):
+            with pytest.raises(ValueError, match=f"{where} must be a rigid transform"):
+                Chain.from_dh("bad", [0.1], [0.0], [0.0], lower=[-1], upper=[1],
+                              **{where: bad})

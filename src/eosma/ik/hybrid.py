@@ -61,6 +61,7 @@ from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
 from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
 from eosma.kinematics import Chain
 from eosma.kinematics._kernels import euler_eq26, pose_fault, rotation_defect
+from eosma.kinematics.pose import ROTATION_TOL
 
 NAME = "EOSMA-LM"
 MULTISTART = "MULTISTART-LM"  # the same local phase from random starts only (a baseline)
@@ -87,7 +88,7 @@ def _compile_target_checks() -> None:
     (a matrix's rotation, a pose matrix, the Eq. 26 angles of one matrix)."""
     T = np.eye(4)
     rotation_defect(T)
-    pose_fault(T, 1e-5)
+    pose_fault(T, ROTATION_TOL)
     euler_eq26(T, np.empty(3))
 
 

@@ -39,8 +39,7 @@ def _transform(T, what: str) -> np.ndarray:
     if arr.shape != (4, 4):
         raise ValueError(f"{what} must be a 4×4 transform, got shape {arr.shape}")
     # as a twin until compiled: a robot built at import time dispatches no kernel
-    if not quick(_kernels.rotation_defect)(arr) <= ROTATION_TOL or not np.array_equal(
-            arr[3], [0.0, 0.0, 0.0, 1.0]):
+    if quick(_kernels.pose_fault)(arr, ROTATION_TOL) != _kernels.POSE_OK:
         raise ValueError(f"{what} must be a rigid transform: a rotation block and the last "
                          "row 0 0 0 1")
     return arr

@@ -3,12 +3,13 @@
 
 Inside numba, a NumPy Generator draw costs about 6 ns (an indirect call per number); this
 generator costs about 1 ns, and a solve draws half a million numbers. Its functions are small
-kernels that LLVM inlines where they are called; numba's own inlining (``inline="always"``)
-ran no faster (the paper's scenario 2: 52.6–53.4 ms a run either way) and made a first EOSMA
-compile about 2 s of CPU longer (10.3 vs 12.0 s for ``eosma demo``, issue 11). Every kernel
-gets its state from the run's Generator (:func:`stream_state`), so one seed still fixes
-everything, and the same seed gives the same numbers in any process. Public: a kernel of your
-own (docs/extending.md) draws from it too.
+kernels that LLVM inlines where they are called; numba's own inlining (``inline="always"``) ran
+no faster (the paper's scenario 2: 52.6–53.4 ms a run either way) and made a first EOSMA
+compile about 2 s of CPU longer (a first ``eosma demo`` compiled in 10.3 s of CPU against 12.3,
+medians of three alternated runs; issue 11). Every kernel gets its state from the run's
+Generator (:func:`stream_state`), so one seed still fixes everything, and the same seed gives
+the same numbers in any process. Public: a kernel of your own (docs/extending.md) draws from it
+too.
 """
 
 from __future__ import annotations
