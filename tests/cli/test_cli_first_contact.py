@@ -113,3 +113,28 @@ def test_a_figure_without_matplotlib_says_which_extra(capsys, monkeypatch, tmp_p
     code, out, err = run(capsys, *argv, "--out", tmp_path / "out")
     assert code == 2 and out == "" and "pip install 'eosma[plot]'" in err
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("fails", [False, True])
+def test_a_command_runs_with_rare_full_collections_then_restores_them(monkeypatch, capsys,
+                                                                      fails):
+    """A first compile's full collections are the cost this cuts; the process's own GC
+    thresholds come back after the command, also when it fails."""
+    import gc
+
+    import eosma.cli.parser as parser
+
+    seen = []
+
+    def command(args):
+        seen.append(gc.get_threshold())
+        if fails:
+            raise ValueError("bad input")
+        return 0
+
+    monkeypatch.setattr(parser, "cmd_robots", command)
+    before = gc.get_threshold()
+    code, _, err = run(capsys, "robots")
+    assert code == (2 if fails else 0) and ("bad input" in err) == fails
+    assert seen[0][:2] == before[:2] and seen[0][2] == max(before[2], 1000)
+    assert gc.get_threshold() == before

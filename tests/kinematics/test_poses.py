@@ -109,3 +109,17 @@ def test_paper_methods_take_a_paper_pose_by_eq30():
     assert res.reached_rotation is not None
     assert res.rotation_error == pytest.approx(rotation_error(chain.fk(res.q),
                                                               res.reached_rotation))
+
+
+def test_rotation_error_is_the_angle_and_leaves_its_arguments_writeable():
+    """It reads the target through a read-only view (one compile with the IK objective's
+    types), not by changing the caller's arrays; 3×3 and 4×4 forms agree."""
+    rots = Rotation.random(6, random_state=4)
+    for a, b in zip(rots[:3], rots[3:], strict=True):
+        R, R0 = a.as_matrix(), b.as_matrix()
+        T0 = np.eye(4)
+        T0[:3, :3] = R0
+        expected = (b.inv() * a).magnitude()
+        assert abs(rotation_error(R, R0) - expected) < 1e-12
+        assert abs(rotation_error(R, T0) - expected) < 1e-12
+        assert R.flags.writeable and R0.flags.writeable and T0.flags.writeable

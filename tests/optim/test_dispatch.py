@@ -65,3 +65,30 @@ def test_an_ik_problem_compiles_only_the_kinematics(tmp_path):
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                          check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
     assert out.stdout.split() == ["1", "0", "1", "1", "0"]
+
+
+@pytest.mark.slow
+def test_a_first_eosma_solve_compiles_each_function_once(tmp_path):
+    """With an empty cache, a first EOSMA pose solve and its result's errors compile every
+    eosma function once: no specialization for a literal argument (``randint(rng, 5)``, a
+    rotation helper given 23 and 45) and one ``rotation_angle`` for the objective and the
+    result (issue 11: each compile is 0.05–0.2 s of a first run)."""
+    script = (
+        "import collections, numpy as np, eosma\n"
+        "from numba.core import event\n"
+        "names = []\n"
+        "class L(event.Listener):\n"
+        "    def on_start(self, ev):\n"
+        "        f = ev.data['dispatcher'].py_func\n"
+        "        if f.__module__.startswith('eosma'): names.append(f.__qualname__)\n"
+        "    def on_end(self, ev): pass\n"
+        "arm = eosma.get_robot('paper7dof')\n"
+        "with event.install_listener('numba:compile', L()):\n"
+        "    res = eosma.solve_ik(arm, [0.5, -0.75, 0.75, 0, 0, 0], method='EOSMA',\n"
+        "                         metric='geodesic', seed=1, max_iter=5)\n"
+        "print(res.rotation_error is not None)\n"
+        "print(sorted(n for n, k in collections.Counter(names).items() if k > 1))\n"
+        "print(int('eosma_kernel' in names), int('rotation_angle' in names))\n")
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
+    assert out.stdout.split("\n")[:3] == ["True", "[]", "1 1"]

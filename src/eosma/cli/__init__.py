@@ -11,10 +11,12 @@ only when a command runs."""
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 from eosma.cli.io import InputError, UsageError, flush_notes, text_streams
 from eosma.cli.parser import build_parser
@@ -41,7 +43,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(exc, file=sys.stderr)
         return 2
     try:
-        code = args.func(args)
+        with rare_full_collections():
+            code = args.func(args)
     except (InputError, ValueError, TypeError, MissingExtraError, OSError) as exc:
         if isinstance(exc, BrokenPipeError):  # output piped into e.g. `head`
             sys.stdout = open(os.devnull, "w")  # noqa: SIM115
@@ -55,6 +58,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     flush_notes(show=True)
     return code
+
+
+@contextlib.contextmanager
+def rare_full_collections() -> Iterator[None]:
+    """Python's full (generation 2) collections at most once per 1000 of generation 1 (10 by
+    default) while a command runs, then the thresholds as they were.
+
+    A command that compiles builds numba's many long-lived objects, and each full collection
+    scans them all again: 0.4–0.5 s of a first ``eosma demo`` (six collections), 0.02 s with
+    this; young objects are still collected as usual, and the demo's peak memory grows by
+    about 20 MB (issue 11)."""
+    thresholds = gc.get_threshold()
+    gc.set_threshold(thresholds[0], thresholds[1], max(thresholds[2], 1000))
+    try:
+        yield
+    finally:
+        gc.set_threshold(*thresholds)
 
 
 def _message(exc: Exception) -> str:

@@ -68,7 +68,8 @@ def euler_to_matrix(angles: np.ndarray) -> np.ndarray:
 def rotation_error(R: np.ndarray, R_target: np.ndarray) -> float:
     """Geodesic rotation error (rad): the angle of R_targetᵀ·R, in [0, π]."""
     R = np.ascontiguousarray(_as_rotations(R)[:3, :3])
-    R0 = np.ascontiguousarray(_as_rotations(R_target)[:3, :3])
+    R0 = np.ascontiguousarray(_as_rotations(R_target)[:3, :3]).view()
+    R0.flags.writeable = False  # the IK objective's types: one compile serves both (issue 11)
     return float(_kernels.rotation_angle(R, R0))
 
 

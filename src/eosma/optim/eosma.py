@@ -130,12 +130,20 @@ def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     X_old = X.copy()
     f = np.empty(N)
     pbest = X.copy()
-    pfit = np.full(N, np.inf)
+    # np.empty and plain loops, not np.full / np.zeros: five library compiles fewer (issue 11)
+    pfit = np.empty(N)
+    for i in range(N):
+        pfit[i] = np.inf
     gbest = X[0].copy()
     gfit = np.inf
-    pool = np.zeros((5, D))
-    pool_f = np.full(4, np.inf)
-    w_scale = np.zeros(N)
+    pool = np.empty((5, D))  # the four best points and their mean (Eq. 7)
+    pool_f = np.empty(4)
+    for k in range(5):
+        for j in range(D):
+            pool[k, j] = 0.0
+    for k in range(4):
+        pool_f[k] = np.inf
+    w_scale = np.empty(N)  # set by slime_weight_scale before its first use
     history = np.empty(max_iter)
     nfev = 0
     nit = 0
@@ -161,7 +169,7 @@ def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         # lines 15–21: Eq. 15
         for i in range(N):
             if rand(rng) < z:
-                eo_move(X, i, pbest, pool[randint(rng, 5)], a1, t1, GP, V, rng)
+                eo_move(X, i, pbest, pool[randint(rng, pool.shape[0])], a1, t1, GP, V, rng)
             else:
                 slime_move(X, i, gbest, pbest, w_scale[i], a, rng)
         # lines 22–27: evaluate, then the random difference mutation Eq. 16

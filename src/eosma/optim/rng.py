@@ -30,21 +30,19 @@ def stream_state(rng: np.random.Generator) -> np.ndarray:
 
 
 @njit(cache=True)
-def _rotl(x, k):
-    return (x << uint64(k)) | (x >> uint64(64 - k))
-
-
-@njit(cache=True)
 def next_u64(st):
+    # the two rotations are written out: a helper called with the constants 23 and 45 would be
+    # compiled twice, once per literal (0.1 s of a first compile; issue 11)
     s0, s1, s2, s3 = st[0], st[1], st[2], st[3]
-    result = _rotl(s0 + s3, 23) + s0
+    x = s0 + s3
+    result = ((x << uint64(23)) | (x >> uint64(41))) + s0
     t = s1 << uint64(17)
     s2 ^= s0
     s3 ^= s1
     s1 ^= s2
     s0 ^= s3
     s2 ^= t
-    s3 = _rotl(s3, 45)
+    s3 = (s3 << uint64(45)) | (s3 >> uint64(19))
     st[0], st[1], st[2], st[3] = s0, s1, s2, s3
     return result
 

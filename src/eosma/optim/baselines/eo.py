@@ -94,7 +94,7 @@ def eo_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
         ratio = it / max_iter
         tt = (1.0 - ratio) ** (a2 * ratio)  # Eq. 9
         for i in range(N):
-            ceq = pool[randint(rng, 5)]
+            ceq = pool[randint(rng, pool.shape[0])]  # one of five (a literal 5: one compile more)
             r1 = rand(rng)
             r2 = rand(rng)
             gcp = 0.5 * r1 if r2 >= GP else 0.0  # Eq. 15
