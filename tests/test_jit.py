@@ -1,6 +1,7 @@
 """numba on demand (eosma._jit): importing eosma loads no numba; the first compiled call makes
 every kernel a numba dispatcher, in every module that names it, with numba's own prange,
-uint64 and objmode; a kernel held from before still works, also inside a user's kernel."""
+uint64 and objmode; a kernel held from before still works, also inside a user's kernel; an
+inner helper compiles without Python entries yet is safe to call from Python."""
 
 import subprocess
 import sys
@@ -71,3 +72,43 @@ def test_kernels_declared_after_the_load_are_dispatchers():
         print(isinstance(twice, Dispatcher), twice(21))
     """
     assert _run(code) == "True 42"
+
+
+def test_inner_helpers_compile_without_python_entries_and_python_may_still_call_them():
+    """Kernels compile against the wrapper-less dispatcher (numba's would crash the interpreter
+    if Python called it); a Python call goes to an uncached one with the wrappers, on random
+    inputs the same result as the compiled kernel's."""
+    code = """if True:
+        import numpy as np
+        from numba import njit
+        import eosma._jit as jit
+        from eosma._loops import stable_argsort
+        from eosma.optim import ops, rng
+        from eosma.optim.eosma import eosma_kernel  # noqa: F401, a kernel that calls them
+
+        @njit
+        def sorted_and_drawn(f, st):
+            return stable_argsort(f), rng.rand(st)
+
+        f = np.random.default_rng(5).integers(0, 4, 40).astype(float)
+        st = rng.stream_state(np.random.default_rng(6))
+        order, u = sorted_and_drawn(f, st.copy())
+        options = stable_argsort.dispatcher.targetoptions
+        print(type(stable_argsort).__name__, type(ops.greedy_select).__name__,
+              options["no_cpython_wrapper"], options["no_cfunc_wrapper"],
+              np.array_equal(stable_argsort(f), order), rng.rand(st.copy()) == u,
+              np.array_equal(order, np.argsort(f, kind="stable")),
+              "no_cpython_wrapper" in stable_argsort.compiled().targetoptions)
+
+        @jit.njit(cache=False, inner=True)
+        def late(x):  # declared after the load: inner too
+            return x + 1
+
+        @njit
+        def calls_late(x):
+            return late(x)
+
+        print(type(late).__name__, late(1), calls_late(2))
+    """
+    assert _run(code).split("\n") == ["Kernel Kernel True True True True True False",
+                                       "Kernel 2 3"]

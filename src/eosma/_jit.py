@@ -13,6 +13,15 @@ had imported them from numba. Kernels declared after that are dispatchers at onc
 :class:`Kernel` that is still held somewhere (a user's module, a registry) forwards calls and
 attributes to its dispatcher, ``_numba_type_`` among them, so numba types it as that
 dispatcher inside a user's own kernel.
+
+An *inner* kernel (``njit(inner=True)``), a helper that kernels call, compiles without the two
+entry points numba gives every function for calls from Python (its ``cpython`` and ``cfunc``
+wrappers): unboxing every argument type is much of a small helper's compile, about 1 s of a
+first EOSMA compile over its 13 helpers (issue 11). numba's dispatcher for it would crash the
+interpreter if Python called it, so it stays a :class:`Kernel` in every namespace: kernels
+compile against the wrapper-less dispatcher (``_numba_type_``), and a call from Python goes to
+a second dispatcher with the wrappers, compiled on that first call and not cached (tests and
+debugging call helpers so; solves never do).
 """
 
 from __future__ import annotations
@@ -46,17 +55,36 @@ class Kernel:
     """A kernel before numba is loaded; calling it (or asking for a numba attribute) loads
     numba, then its dispatcher answers."""
 
-    def __init__(self, func: Callable[..., Any], options: dict[str, Any]) -> None:
+    def __init__(self, func: Callable[..., Any], options: dict[str, Any],
+                 inner: bool = False) -> None:
         functools.update_wrapper(self, func)
         self.py_func = func
         self.options = options
-        self.dispatcher: Any = None
+        self.inner = inner
+        self.dispatcher: Any = None  # what kernels call; without Python entries when inner
+        self._python_entry: Any = None
+
+    def make_dispatcher(self) -> None:
+        import numba
+
+        options: dict[str, Any] = dict(self.options)
+        if self.inner:  # numba's own options, if not in its type stubs
+            options.update(no_cpython_wrapper=True, no_cfunc_wrapper=True)
+        self.dispatcher = numba.njit(**options)(self.py_func)
 
     def compiled(self) -> Any:
-        """The numba dispatcher (numba loaded on first use)."""
+        """The numba dispatcher that Python may call (numba loaded on first use)."""
         if self.dispatcher is None:
             load_numba()
-        return self.dispatcher
+        if not self.inner:
+            return self.dispatcher
+        with _lock:
+            if self._python_entry is None:
+                import numba
+
+                options = {k: v for k, v in self.options.items() if k != "cache"}
+                self._python_entry = numba.njit(**options)(self.py_func)
+        return self._python_entry
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         return self.compiled()(*args, **kwargs)
@@ -67,30 +95,32 @@ class Kernel:
         return [] if self.dispatcher is None else getattr(self.dispatcher, "signatures", [])
 
     def __getattr__(self, name: str) -> Any:
-        if name.startswith("__"):
+        if name.startswith("__") or name == "_python_entry":
             raise AttributeError(name)
-        return getattr(self.compiled(), name)
+        if self.dispatcher is None:
+            load_numba()
+        return getattr(self.dispatcher, name)
 
     def __repr__(self) -> str:
         return f"<eosma kernel {self.py_func.__qualname__}>"
 
 
-def njit(*args: Any, **options: Any) -> Any:
-    """numba's ``njit`` (``@njit`` or ``@njit(**options)``), deferred as the module says."""
-    if args and callable(args[0]) and not options:
-        return _declare(args[0], {})
-    return lambda func: _declare(func, options)
+def njit(*args: Any, inner: bool = False, **options: Any) -> Any:
+    """numba's ``njit`` (``@njit`` or ``@njit(**options)``), deferred as the module says;
+    ``inner=True`` for a helper that only kernels call (see the module text)."""
+    if args and callable(args[0]) and not options and not inner:
+        return _declare(args[0], {}, False)
+    return lambda func: _declare(func, options, inner)
 
 
-def _declare(func: Callable[..., Any], options: dict[str, Any]) -> Any:
+def _declare(func: Callable[..., Any], options: dict[str, Any], inner: bool) -> Any:
     with _lock:
-        if _dispatcher_type is not None:
-            import numba
-
-            return numba.njit(**options)(func)
-        kernel = Kernel(func, options)
-        _kernels.append(kernel)
-        return kernel
+        kernel = Kernel(func, options, inner)
+        if _dispatcher_type is None:
+            _kernels.append(kernel)
+            return kernel
+        kernel.make_dispatcher()
+        return kernel if inner else kernel.dispatcher
 
 
 def is_kernel(value: Any) -> bool:
@@ -112,7 +142,7 @@ def load_numba() -> None:
 
         configure(sys.modules["eosma"].__version__)  # before any dispatcher exists
         for kernel in _kernels:
-            kernel.dispatcher = numba.njit(**kernel.options)(kernel.py_func)
+            kernel.make_dispatcher()
         swaps = {"prange": (prange, numba.prange), "uint64": (uint64, numba.uint64),
                  "objmode": (objmode, numba.objmode)}
         prange, uint64, objmode = numba.prange, numba.uint64, numba.objmode
@@ -121,14 +151,15 @@ def load_numba() -> None:
                 _swap_names(vars(module), swaps)
         for kernel in _kernels:
             for cell in kernel.py_func.__closure__ or ():
-                if isinstance(cell.cell_contents, Kernel):
-                    cell.cell_contents = cell.cell_contents.compiled()
+                if isinstance(cell.cell_contents, Kernel) and not cell.cell_contents.inner:
+                    cell.cell_contents = cell.cell_contents.dispatcher
         _dispatcher_type = Dispatcher
 
 
 def _swap_names(space: dict[str, Any], swaps: dict[str, tuple[Any, Any]]) -> None:
     for key, value in list(space.items()):
         if isinstance(value, Kernel):
-            space[key] = value.dispatcher
+            if not value.inner:
+                space[key] = value.dispatcher
         elif key in swaps and value is swaps[key][0]:
             space[key] = swaps[key][1]

@@ -60,7 +60,7 @@ def _before(a, b):
     return a < b or (b != b and a == a)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def stable_argsort(f):
     """The indices that sort f ascending, equal values in index order: NumPy's
     ``argsort(kind="mergesort")``. A bottom-up merge sort, O(N log N), written as one merge loop

@@ -187,7 +187,7 @@ def fk_population(frames: np.ndarray, jtypes: np.ndarray, X: np.ndarray, A: np.n
                 c3[k] = t0 * m03 + t1 * m13 + t2 * m23 + c3[k]
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def _atan_ratio(num: float, den: float) -> float:
     """One-argument ``arctan(num / den)`` as the paper writes it, defined where ``den == 0``."""
     if den != 0.0:

@@ -51,13 +51,15 @@ def evaluate(problem, X, f):
     """Single-objective values of every row of X (P, D) into f (P,)."""
     P = X.shape[0]
     if len(problem) == IK_RECORD:
+        # f as a (P, 1) view by indexing: a reshape would compile numba's reshape helper, 0.2 s
+        # of a process's first compile (issue 11)
         ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X,
-                 f.reshape((P, 1)))
+                 f[:, np.newaxis])
         return
     kind = problem[0]
     if kind == PYTHON:
         key = problem[3]
-        F = f.reshape((P, 1))
+        F = f[:, np.newaxis]
         with objmode():
             _python_objective(key, X, F)
         return

@@ -57,7 +57,7 @@ from eosma.optim.rng import rand, randint
 from eosma.paper import PRESETS, TABLE3
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _pool_insert(pool, pool_f, x, fx):
     """Insert x into the sorted four-best pool when strictly better than a member."""
     k = 4
@@ -72,7 +72,7 @@ def _pool_insert(pool, pool_f, x, fx):
     copy_vec(pool[k], x)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def adaptive_t1_a(t, max_iter, a2):
     """t1 of Eq. 8 and a of Eq. 3 at iteration t (1 … max_t)."""
     ratio = t / max_iter
@@ -108,7 +108,7 @@ def slime_move(X, i, gbest, pbest, w_scale_i, a, rng):
         X[i, j] = gbest[j] + vb * (W * pbest[A, j] - pbest[B, j])
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def difference_mutation(X, pbest, sf_lo, sf_hi, rng):
     """Eq. 16: X_i = pBest_R1 + SF·(pBest_R2 − pBest_R3), SF ∈ [sf_lo, sf_hi] per iteration."""
     N, D = X.shape

@@ -55,7 +55,7 @@ def evaluate_multi_budget(problem, X, F, nfev, max_nfev):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def uniform_population(rng, lb, ub, N):
     """N points drawn uniformly in the box [lb, ub]."""
     D = lb.shape[0]
@@ -66,7 +66,7 @@ def uniform_population(rng, lb, ub, N):
     return X
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def repair_midpoint(X, X_old, lb, ub):
     """EOSMA's Eq. 17: a coordinate past a bound moves halfway from its old value to it."""
     N, D = X.shape
@@ -94,7 +94,7 @@ def clip_row(X, i, lb, ub):
             X[i, j] = lb[j] + 0.5 * (ub[j] - lb[j])
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def clip_bounds(X, lb, ub):
     """Pull coordinates past a bound back onto it (the usual repair of most algorithms); a NaN
     coordinate goes to the middle of its range."""
@@ -102,7 +102,7 @@ def clip_bounds(X, lb, ub):
         clip_row(X, i, lb, ub)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def reinit_out_of_bounds(X, lb, ub, rng):
     """Redraw coordinates past a bound uniformly inside the box."""
     N, D = X.shape
@@ -113,7 +113,7 @@ def reinit_out_of_bounds(X, lb, ub, rng):
                 X[i, j] = lb[j] + rand(rng) * (ub[j] - lb[j])
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def greedy_select(best_X, best_f, X, f):
     """Keep each row's better point (strictly smaller fitness replaces). Returns improvements."""
     N, D = X.shape
@@ -127,7 +127,7 @@ def greedy_select(best_X, best_f, X, f):
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def update_best(g_x, g_f, X, f):
     """Update the global best (g_x in place) from a batch; returns the new best fitness."""
     b = -1
@@ -141,7 +141,7 @@ def update_best(g_x, g_f, X, f):
     return g_f
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def levy_flight(rng, D, beta):
     """A Lévy-distributed step of length D by Mantegna's algorithm (index ``beta``)."""
     num = math.gamma(1.0 + beta) * math.sin(math.pi * beta / 2.0)
@@ -153,7 +153,7 @@ def levy_flight(rng, D, beta):
     return step
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def opposite_points(X, lb, ub):
     """Opposition-based learning: lb + ub − X for every row."""
     N, D = X.shape
@@ -164,7 +164,7 @@ def opposite_points(X, lb, ub):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def should_stop(nfev, max_nfev, g_f, target):
     """True once the budget is spent or the best fitness has reached the target."""
     return nfev >= max_nfev or g_f <= target
@@ -185,7 +185,7 @@ def archive_buffers(capacity, N, D, M):
     return np.empty((capacity + N, D)), np.empty((capacity + N, M))
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def initial_evaluation(problem, X, f, max_nfev, target, history):
     """Evaluate the initial population X within the budget and take its best point (the first
     of equal minima). Returns (best point, its fitness, nfev, done); ``done`` when the budget

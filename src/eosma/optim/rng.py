@@ -29,7 +29,7 @@ def stream_state(rng: np.random.Generator) -> np.ndarray:
     return state
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def next_u64(st):
     # the two rotations are written out: a helper called with the constants 23 and 45 would be
     # compiled twice, once per literal (0.1 s of a first compile; issue 11)
@@ -47,26 +47,26 @@ def next_u64(st):
     return result
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def rand(st):
     """Uniform in [0, 1)."""
     return float(next_u64(st) >> uint64(11)) * _TO_UNIT
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def uniform(st, lo, hi):
     """Uniform in [lo, hi)."""
     return lo + (hi - lo) * rand(st)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def randint(st, n):
     """Uniform integer in [0, n) (n < 2**53)."""
     k = int(rand(st) * n)
     return k if k < n else n - 1
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def randn(st):
     """Standard normal (Marsaglia's polar method)."""
     while True:
@@ -77,7 +77,7 @@ def randn(st):
             return u * np.sqrt(-2.0 * np.log(s) / s)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def permutation(st, n):
     """A random permutation of 0 … n−1 (Fisher–Yates)."""
     p = np.arange(n)

@@ -47,7 +47,7 @@ from eosma.optim.rng import rand, randint
 _EPS = np.finfo(np.float64).eps
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def slime_weight_scale(f, scale):
     """Eq. 4–5 without the random factor: W_i = 1 + scale_i·r, with scale_i = ±log10(…).
 
