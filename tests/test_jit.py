@@ -6,6 +6,8 @@ inner helper compiles without Python entries yet is safe to call from Python."""
 import subprocess
 import sys
 
+import pytest
+
 
 def _run(code: str) -> str:
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -112,3 +114,29 @@ def test_inner_helpers_compile_without_python_entries_and_python_may_still_call_
     """
     assert _run(code).split("\n") == ["Kernel Kernel True True True True True False",
                                        "Kernel 2 3"]
+
+
+@pytest.mark.slow
+def test_eosmas_own_python_code_never_calls_an_inner_helper():
+    """A call from Python would compile an uncached copy in each process: EOSMA, L-SHADE (whose
+    ``log_mean`` Python calls, so it is not inner), a Pareto front (``archive_update``, the
+    same) and the default solver leave every inner helper's Python entry unbuilt."""
+    code = """if True:
+        import eosma
+        from eosma import _jit
+        from eosma.ik.pareto import pareto_ik
+        from eosma.objectives import Problem
+        from eosma.optim import minimize
+
+        pose = [0.5, -0.25, 0.75, 0, 0, 0]
+        for name in ("EOSMA", "L-SHADE"):
+            minimize(Problem.test_function("sphere", 3), name, seed=0, pop_size=10, max_iter=2)
+            eosma.solve_ik("paper7dof", pose, method=name, seed=0, pop_size=10, max_iter=2,
+                           max_failures=1)
+        pareto_ik("paper7dof", pose, seed=0, pop_size=10, max_iter=2)
+        arm = eosma.get_robot("panda")
+        eosma.solve_ik(arm, arm.fk(arm.random_q(__import__("numpy").random.default_rng(0))))
+        inner = [k for k in _jit._kernels if k.inner]
+        print(len(inner) > 20, [k.__qualname__ for k in inner if k._python_entry is not None])
+    """
+    assert _run(code) == "True []"

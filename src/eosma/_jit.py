@@ -16,8 +16,11 @@ dispatcher inside a user's own kernel.
 
 An *inner* kernel (``njit(inner=True)``), a helper that kernels call, compiles without the two
 entry points numba gives every function for calls from Python (its ``cpython`` and ``cfunc``
-wrappers): unboxing every argument type is much of a small helper's compile, about 1 s of a
-first EOSMA compile over its 13 helpers (issue 11). numba's dispatcher for it would crash the
+wrappers): unboxing every argument type is much of a small helper's compile. Every helper of
+the optimizers is inner: a first EOSMA compile took 0.84–0.97 of the CPU time with the
+wrappers, and first compiles of CMA-ES, L-SHADE and DE 0.89–0.93 (side by side, issue 11). The
+helpers that eosma's Python code calls keep their wrappers (``archive_update``, ``log_mean``,
+the FK and the IK kernels). numba's dispatcher for an inner one would crash the
 interpreter if Python called it, so it stays a :class:`Kernel` in every namespace: kernels
 compile against the wrapper-less dispatcher (``_numba_type_``), and a call from Python goes to
 a second dispatcher with the wrappers, compiled on that first call and not cached (tests and
@@ -116,8 +119,8 @@ def njit(*args: Any, inner: bool = False, **options: Any) -> Any:
 def _declare(func: Callable[..., Any], options: dict[str, Any], inner: bool) -> Any:
     with _lock:
         kernel = Kernel(func, options, inner)
+        _kernels.append(kernel)  # every eosma kernel, declared before the load or after
         if _dispatcher_type is None:
-            _kernels.append(kernel)
             return kernel
         kernel.make_dispatcher()
         return kernel if inner else kernel.dispatcher

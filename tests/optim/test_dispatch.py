@@ -14,6 +14,12 @@ from eosma.ik import ik_problem
 from eosma.objectives import Problem, dispatch
 
 
+def _cold(script: str, cache) -> str:
+    """The output of ``script`` in a fresh process with the empty numba cache ``cache``."""
+    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(cache)}).stdout
+
+
 def test_the_layouts_differ_in_length_for_the_compiled_branch():
     arm = get_robot("panda")
     ik = ik_problem(arm, arm.fk(arm.random_q(np.random.default_rng(0))), mode="pose")
@@ -62,9 +68,7 @@ def test_an_ik_problem_compiles_only_the_kinematics(tmp_path):
         "with event.install_listener('numba:compile', L()):\n"
         "    Problem.test_function('rastrigin', 4)(np.zeros((3, 4)))\n"
         "print(int('test_function_value' in names), int('fk_population' in names))\n")
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
-    assert out.stdout.split() == ["1", "0", "1", "1", "0"]
+    assert _cold(script, tmp_path).split() == ["1", "0", "1", "1", "0"]
 
 
 @pytest.mark.slow
@@ -89,6 +93,4 @@ def test_a_first_eosma_solve_compiles_each_function_once(tmp_path):
         "print(res.rotation_error is not None)\n"
         "print(sorted(n for n, k in collections.Counter(names).items() if k > 1))\n"
         "print(int('eosma_kernel' in names), int('rotation_angle' in names))\n")
-    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)})
-    assert out.stdout.split("\n")[:3] == ["True", "[]", "1 1"]
+    assert _cold(script, tmp_path).split("\n")[:3] == ["True", "[]", "1 1"]

@@ -53,7 +53,7 @@ from eosma.optim.pareto import (
 from eosma.optim.rng import rand, randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _update_pbest(pbest, pF, X, F, pbest_dominance):
     """Eq. 18: pBest_i ← X_i unless pBest_i is strictly better in every objective (the
     authors' code); with ``pbest_dominance``, only when X_i dominates pBest_i (Eq. 11)."""
@@ -75,7 +75,7 @@ def _update_pbest(pbest, pF, X, F, pbest_dominance):
             pF[i] = F[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _least_crowded(ranks, count):
     m = ranks[0]
     for i in range(count):

@@ -46,7 +46,7 @@ def archive_stop(nfev, max_nfev, count):
     return nfev >= max_nfev or count == 0
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def compact(AX, AF, keep, n):
     """Move the rows i < n of AX and AF with keep[i] to the front, in order; returns how many."""
     m = 0
@@ -59,7 +59,7 @@ def compact(AX, AF, keep, n):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def nondominated_mask(F):
     """True for rows of F (K, M) that no other row dominates; of identical rows, the first."""
     K = F.shape[0]
@@ -84,7 +84,7 @@ def nondominated_mask(F):
     return keep
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def congestion(F, count, divisor, ranks):
     """Congestion level of each of the first ``count`` rows: the members (itself included)
     within (max − min) / divisor of it in every objective (Eq. 19 with divisor = the archive
@@ -114,7 +114,7 @@ def congestion(F, count, divisor, ranks):
         ranks[i] = n
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def roulette(weights, count, rng):
     """Index drawn with probability weights[i] / Σ weights (Eq. 20) among the first count."""
     total = 0.0
@@ -137,7 +137,7 @@ def _same(a, b):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _merge_nondominated(AX, AF, count, X, F):
     """Archive ← the non-dominated, duplicate-free members of archive ∪ population, in that
     order (what ``nondominated_mask`` of the union keeps), in O(N·K + N²) rather than
@@ -214,7 +214,7 @@ def archive_update(AX, AF, count, X, F, capacity, rng, ranks, divisor=0.0):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def select_leader(count, ranks, rng):
     """An archive member drawn by roulette on 1 / congestion (less crowded, more likely)."""
     w = np.empty(count)

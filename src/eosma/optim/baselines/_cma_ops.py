@@ -20,7 +20,7 @@ TOL_X = 1e-12  # TolX = 1e-12·σ0
 MAX_CONDITION = 1e14  # conditioncov
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def strategy(lam, n):
     """Table 1 of the tutorial for λ offspring in n dimensions.
 
@@ -88,7 +88,7 @@ def from_box(z):
     return z
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def decompose(C, B, Dg):
     """C = B diag(Dg²) Bᵀ (symmetrised first). False when C is not finite or not positive
     definite: the run must stop or restart."""
@@ -110,7 +110,7 @@ def decompose(C, B, Dg):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def should_restart(g, hist, f, m, sigma, C, B, Dg, pc, sigma0):
     """The stopping rules of Auger & Hansen (2005), Sect. 2, after generation g (1-based) of a
     run; ``hist`` holds the best fitness of the last len(hist) generations (a ring).

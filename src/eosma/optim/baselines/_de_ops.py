@@ -16,7 +16,7 @@ from eosma.optim.rng import rand, randint, randn
 
 
 # ---------------------------------------------------------------- index drawing
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def draw_distinct(rng, n, exclude, k, out):
     """k distinct indices of [0, n) into ``out[:k]``, none equal to ``exclude`` (< 0: none).
 
@@ -38,7 +38,7 @@ def draw_distinct(rng, n, exclude, k, out):
         out[a] = r
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def index_excluding(rng, n, a, b, c):
     """One index of [0, n) different from a, b and c (pass −1 for an unused one)."""
     while True:
@@ -47,7 +47,7 @@ def index_excluding(rng, n, a, b, c):
             return r
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def shuffle(rng, p, n):
     """Fisher–Yates shuffle of ``p[:n]`` in place."""
     for i in range(n - 1, 0, -1):
@@ -55,7 +55,7 @@ def shuffle(rng, p, n):
         p[i], p[j] = p[j], p[i]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def derangement(rng, p, n):
     """A random permutation of 0 … n−1 without fixed points into ``p[:n]`` (redrawn until it
     has none, as the ``randperm`` loop of the L-SHADE family codes does). Needs n ≥ 2."""
@@ -72,7 +72,7 @@ def derangement(rng, p, n):
             return
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def shuffle_rows(rng, X, n):
     """Random permutation of the rows ``X[:n]`` in place."""
     D = X.shape[1]
@@ -84,7 +84,7 @@ def shuffle_rows(rng, X, n):
 
 
 # ---------------------------------------------------------------- DE/rand/1/bin
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def rand1_bin(rng, X, F, cr, U, idx):
     """Storn & Price's DE/rand/1/bin trial vectors of every row of X into U.
 
@@ -105,7 +105,7 @@ def rand1_bin(rng, X, F, cr, U, idx):
 
 
 # ---------------------------------------------------------------- archives
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def archive_update(rng, A, n_arch, cap, X, mask):
     """JADE's external archive: append the rows ``X[i]`` with ``mask[i]``, then, past ``cap``
     members, keep a random subset of ``cap`` (Zhang & Sanderson's ``updateArchive``, which the
@@ -122,7 +122,7 @@ def archive_update(rng, A, n_arch, cap, X, mask):
     return archive_trim(rng, A, n_arch, cap)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def archive_insert(rng, A, n_arch, cap, X, mask):
     """SHADE / L-SHADE external archive (Tanabe & Fukunaga's C++ code): each row ``X[i]`` with
     ``mask[i]`` enters; once ``cap`` members are held it overwrites a random one ("randomly
@@ -143,7 +143,7 @@ def archive_insert(rng, A, n_arch, cap, X, mask):
     return n_arch
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def archive_trim(rng, A, n_arch, cap):
     """Keep a uniformly random subset of ``cap`` of the ``n_arch`` rows (partial Fisher–Yates,
     survivors first). Returns the new member count."""
@@ -158,7 +158,7 @@ def archive_trim(rng, A, n_arch, cap):
     return cap
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def fifo_archive_update(A, n_arch, head, X, mask):
     """A life-time archive of ``A.shape[0]`` rows that forgets its oldest members first: append
     the rows ``X[i]`` with ``mask[i]``; once full, each new row replaces the oldest one (a ring
@@ -180,7 +180,7 @@ def fifo_archive_update(A, n_arch, head, X, mask):
 
 
 # ---------------------------------------------------------------- success-history memories
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def cauchy_positive(rng, mu, scale):
     """JADE / SHADE scale factor: Cauchy(mu, scale) drawn again while ≤ 0, truncated to 1."""
     if mu != mu:  # NaN location: never loop forever
@@ -191,7 +191,7 @@ def cauchy_positive(rng, mu, scale):
             return v if v < 1.0 else 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def normal_clipped(rng, mu, sd):
     """N(mu, sd) clipped to [0, 1] (the SHADE crossover-rate rule)."""
     v = mu + sd * randn(rng)
@@ -202,7 +202,7 @@ def normal_clipped(rng, mu, sd):
     return v
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def weighted_lehmer_mean(values, weights, n):
     """Σ w·v² / Σ w·v over the first n entries (SHADE's memory update, weights = fitness
     improvements). NaN when undefined, so that callers keep the old memory value."""
@@ -220,7 +220,7 @@ def weighted_lehmer_mean(values, weights, n):
 
 
 # ---------------------------------------------------------------- bounds
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def reinit_near_bounds(X, lb, ub, rng):
     """The bound rule of the MTV codes (Nadimi-Shahraki et al.'s ``boundConstraint2(vi, lu)``):
     a coordinate below lb is redrawn in [lb, lb + ¼(ub − lb)), one above ub in

@@ -39,7 +39,7 @@ from eosma.optim.pareto import all_finite, compact, nondominated_mask, roulette
 from eosma.optim.rng import randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def grid_create(F, count, n_edges, alpha):
     """Boundaries (M, n_edges) of the grid over the first ``count`` rows of F, inflated by α."""
     M = F.shape[1]
@@ -61,7 +61,7 @@ def grid_create(F, count, n_edges, alpha):
     return edges
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def grid_subindex(value, edges_k):
     """Cell of ``value`` along one objective: the number of boundaries ≤ value (0 … n_edges)."""
     s = 0
@@ -73,7 +73,7 @@ def grid_subindex(value, edges_k):
     return s
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def grid_index(F, count, edges, idx):
     """Cell number of each of the first ``count`` rows of F into ``idx`` (int64)."""
     M, n_edges = edges.shape
@@ -85,7 +85,7 @@ def grid_index(F, count, edges, idx):
         idx[i] = c
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def occupied_cells(idx, count, active):
     """Sorted occupied cells among the active members and their member counts."""
     vals = np.empty(count, dtype=np.int64)
@@ -106,7 +106,7 @@ def occupied_cells(idx, count, active):
     return cells[:m], counts[:m]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def cell_weights(counts, pressure, power):
     """Unnormalised roulette weights of cells of occupancy ``counts``: exp(−pressure·n), or
     n^(−pressure) with ``power``."""
@@ -124,7 +124,7 @@ def cell_weights(counts, pressure, power):
     return w
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def member_probabilities(idx, count, active, pressure, power):
     """Probability that :func:`grid_select` returns each member (0 for inactive ones)."""
     cells, counts = occupied_cells(idx, count, active)
@@ -140,7 +140,7 @@ def member_probabilities(idx, count, active, pressure, power):
     return p
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def grid_select(idx, count, active, pressure, power, rng):
     """A member drawn by roulette over the occupied cells of the active members (weights of
     :func:`cell_weights`), then uniformly inside the cell. Returns its row."""
@@ -160,7 +160,7 @@ def grid_select(idx, count, active, pressure, power, rng):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def grid_delete(AX, AF, idx, count, n_remove, gamma, power, rng):
     """Remove ``n_remove`` members one at a time, each drawn by :func:`grid_select` with
     pressure −γ on the occupancy left by the previous removals; compacts AX, AF, idx in place
@@ -180,7 +180,7 @@ def grid_delete(AX, AF, idx, count, n_remove, gamma, power, rng):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def merge_nondominated(AX, AF, count, X, F):
     """Append the evaluated (finite) rows of (X, F) to the archive's ``count`` members and keep
     the non-dominated, duplicate-free ones (first of identical objective vectors), order kept.

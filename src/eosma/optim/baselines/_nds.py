@@ -27,7 +27,7 @@ from eosma._jit import njit
 from eosma.optim.pareto import all_finite, dominates, nondominated_mask
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def fast_nondominated_sort(F):
     """Front index (0 = non-dominated) of every row of F (N, M), by Deb et al.'s O(MN²) sort."""
     N = F.shape[0]
@@ -71,7 +71,7 @@ def fast_nondominated_sort(F):
     return rank
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def crowding_distance(F):
     """Crowding distance of every row of F (L, M), all rows taken as one front."""
     L, M = F.shape
@@ -93,7 +93,7 @@ def crowding_distance(F):
     return d
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def crowding_by_front(F, rank):
     """Crowding distance of every row of F (N, M) within its own front (``rank`` from
     :func:`fast_nondominated_sort`)."""
@@ -110,7 +110,7 @@ def crowding_by_front(F, rank):
     return d
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def first_front(X, F, capacity):
     """The non-dominated, duplicate-free rows of (X, F) with finite objectives (of identical
     objective vectors, the first), at most ``capacity`` of them: a larger front keeps its

@@ -37,7 +37,7 @@ from eosma.optim.rng import rand
 _EPS = 1.0e-14  # Deb's code: parents closer than this are copied
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _betaq(u, beta, eta):
     alpha = 2.0 - beta ** (-(eta + 1.0))
     if u <= 1.0 / alpha:
@@ -45,7 +45,7 @@ def _betaq(u, beta, eta):
     return (1.0 / (2.0 - u * alpha)) ** (1.0 / (eta + 1.0))
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def sbx(p1, p2, lb, ub, eta, pc, rng, c1, c2):
     """Write into c1, c2 the SBX children of parents p1, p2 (index η_c = ``eta``, applied to
     the pair with probability ``pc``)."""
@@ -78,7 +78,7 @@ def sbx(p1, p2, lb, ub, eta, pc, rng, c1, c2):
             c2[j] = b
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def polynomial_mutation(x, lb, ub, eta, pm, rng):
     """Mutate x in place: each variable with probability ``pm``, index η_m = ``eta``."""
     D = x.shape[0]

@@ -33,13 +33,13 @@ from eosma.optim.rng import randint
 TERMINAL = -1.0  # ⊥ of an M_CR slot
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def round_half_up(x):
     """round(x) for x ≥ 0 as C's and MATLAB's round do (halves away from zero)."""
     return int(np.floor(x + 0.5))
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def sample_memory(rng, mem_a, mem_b, a, b, n):
     """a[:n], b[:n] from random slots of the memories (the module text); per individual the
     slot, then a (Cauchy), then b (normal)."""
@@ -50,7 +50,7 @@ def sample_memory(rng, mem_a, mem_b, a, b, n):
         b[i] = 0.0 if mem_b[k] == TERMINAL else normal_clipped(rng, mem_b[k], 0.1)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def record_successes(f, fu, a, b, n, improved, good_a, good_b, good_w):
     """improved[i] = fu[i] < f[i] for i < n; the a, b and improvements f − fu of those into
     good_a, good_b, good_w. Returns their count."""
@@ -65,7 +65,7 @@ def record_successes(f, fu, a, b, n, improved, good_a, good_b, good_w):
     return n_good
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def update_memories(mem_a, mem_b, pos, good_a, good_b, good_w, n_good):
     """The memory update of the module text at slot ``pos``; returns the next pointer (``pos``
     unchanged without successes). A mean that is undefined (NaN) keeps the old value."""
@@ -86,13 +86,13 @@ def update_memories(mem_a, mem_b, pos, good_a, good_b, good_w, n_good):
     return (pos + 1) % mem_a.shape[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def pbest_count(p, n):
     """How many of the best are p-best candidates: max(round(p·n), 2), at most n."""
     return min(max(round_half_up(p * n), 2), n)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def lpsr_size(n_init, n_min, ratio):
     """LPSR's planned size round(N_min·r + N_init·(1 − r)), at least N_min (r ∈ [0, 1])."""
     return max(round_half_up(n_min * ratio + n_init * (1.0 - ratio)), n_min)
@@ -107,7 +107,7 @@ def log_mean(n_init, n_min):
     return (n_init - n_min) / math.log(n_init / n_min)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def shrink_population(f, X, keep, n, plan):
     """Keep the ``plan`` best of the first n rows of X (f their fitness; ties: the earlier row),
     moved to the front in their old order; ``keep[:n]`` tells which rows stayed, for other
@@ -123,7 +123,7 @@ def shrink_population(f, X, keep, n, plan):
     compact_rows(X, keep, n)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def compact_rows(X, keep, n):
     """Move the rows i < n with keep[i] to the front of X, in order."""
     m = 0

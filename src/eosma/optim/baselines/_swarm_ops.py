@@ -14,7 +14,7 @@ from eosma._jit import njit
 from eosma.optim.rng import randint, randn
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def mantegna_sigma(beta):
     """σ_u of Mantegna's algorithm for a Lévy step of index ``beta`` (as ``ops.levy_flight``)."""
     num = math.gamma(1.0 + beta) * math.sin(math.pi * beta / 2.0)
@@ -22,7 +22,7 @@ def mantegna_sigma(beta):
     return (num / den) ** (1.0 / beta)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def levy_scalar(rng, beta, sigma):
     """One Lévy-distributed number u / |v|^(1/β), u ~ N(0, σ²), v ~ N(0, 1) (Mantegna)."""
     u = randn(rng) * sigma
@@ -30,7 +30,7 @@ def levy_scalar(rng, beta, sigma):
     return u / abs(v) ** (1.0 / beta)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def permute_into(rng, p):
     """Fill the int array ``p`` with a random permutation of 0 … len(p)−1 (Fisher–Yates)."""
     n = p.shape[0]
@@ -41,7 +41,7 @@ def permute_into(rng, p):
         p[k], p[j] = p[j], p[k]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def first_min(f, n):
     """Index of the first smallest of f[:n] (MATLAB's ``min``); −1 when none is below +inf."""
     b = -1

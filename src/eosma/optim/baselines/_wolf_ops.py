@@ -14,7 +14,7 @@ from eosma._jit import njit
 from eosma.optim.rng import rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def update_leaders(X, f, leaders, leader_f):
     """Sweep the rows of X in order and update alpha, beta, delta (rows 0, 1, 2 of
     ``leaders``, fitness in ``leader_f``) by the GWO code's rule."""
@@ -35,7 +35,7 @@ def update_leaders(X, f, leaders, leader_f):
                 leaders[2, j] = X[i, j]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def gwo_move(rng, X, leaders, a, out):
     """Eq. 3.3-3.7: out_ij = mean over the three leaders L of L_j − A·|C·L_j − X_ij|, with
     A = 2a·r1 − a and C = 2·r2 drawn per coordinate and per leader (the code's draw order:

@@ -55,7 +55,7 @@ from eosma.optim.ops import evaluate_budget, record_and_stop, should_stop, updat
 from eosma.optim.rng import rand, randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _fitness(fx):
     """Karaboga's fitness: 1/(1 + f) for f ≥ 0, 1 + |f| otherwise (+inf → 0)."""
     if fx >= 0.0:
@@ -63,7 +63,7 @@ def _fitness(fx):
     return 1.0 + abs(fx)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _trial(problem, lb, ub, S, f, trial, i, v, fv, nfev, max_nfev, rng):
     """One employed/onlooker trial on source i (Eq. 2, greedy selection); returns evaluations."""
     SN, D = S.shape

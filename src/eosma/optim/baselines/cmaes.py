@@ -77,7 +77,7 @@ from eosma.optim.rng import rand, randn
 _END, _RESTART = 1, 0
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _run(problem, lb, ub, m, lam, sigma0, rng, gbest, gfit, nfev, cap, nit, max_iter, target,
          history):
     """One CMA-ES run from genotype mean m (normalised coordinates, updated in place).
@@ -179,7 +179,7 @@ def _run(problem, lb, ub, m, lam, sigma0, rng, gbest, gfit, nfev, cap, nit, max_
             return _RESTART, gfit, nfev, nit
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _cma(problem, lb, ub, X, max_iter, max_nfev, target, rng, sigma0, inc):
     """CMA-ES (inc = 0: one run) or IPOP-CMA-ES (inc ≥ 1: restarts, λ ← inc·λ)."""
     N, D = X.shape

@@ -48,7 +48,7 @@ from eosma.optim.ops import (
 from eosma.optim.rng import rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def centroid_opposition(rng, X, OP):
     """Centroid opposites of every row of X into OP: 2·M − x, redrawn between M and the
     population's bound [min_j, max_j] where it falls outside it."""
@@ -74,7 +74,7 @@ def centroid_opposition(rng, X, OP):
             OP[i, j] = v
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _fittest_of_union(X, f, PU, fpu):
     """X, f ← the N fittest rows of PU (rows 0…N−1 the population, N…2N−1 its opposites)."""
     N = X.shape[0]

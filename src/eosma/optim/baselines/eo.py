@@ -37,7 +37,7 @@ from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop
 from eosma.optim.rng import rand, randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _pool_scan(pool, pool_f, X, f, n):
     """The code's if/elseif chain over the evaluated rows (no shifting of the pool)."""
     D = X.shape[1]

@@ -41,7 +41,7 @@ from eosma.optim.ops import clip_bounds, evaluate_budget, record_and_stop, shoul
 from eosma.optim.rng import rand, randint, randn
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _gsr(rng, ro1, best, worst, x, xr1, dm, eps, xm, flag, delx, out):
     """The code's ``GradientSearchRule`` (Eq. 15-16, 21-23) into ``out``; Δx into ``delx``."""
     D = x.shape[0]

@@ -58,14 +58,14 @@ _P_DIVE = (math.log(2.0) + 1.0) / 4.0
 _P_Z = 0.7
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _mantegna_sigma(beta):
     num = math.gamma(1.0 + beta) * math.sin(math.pi * beta / 2.0)
     den = math.gamma((1.0 + beta) / 2.0) * beta * 2.0 ** ((beta - 1.0) / 2.0)
     return (num / den) ** (1.0 / beta)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _evaluate_point(problem, P, fp, lb, ub, nfev, max_nfev):
     """Clip the one-row array P into the box and evaluate it; returns evaluations made."""
     clip_bounds(P, lb, ub)

@@ -76,13 +76,13 @@ from eosma.optim.ops import (
 from eosma.optim.rng import rand, randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def lpsr_horizon(n_init, n_min, max_iter, max_nfev):
     """MAX_NFE of the LPSR schedule: min(max_nfev, N_init + max_iter·L) (module text)."""
     return min(float(max_nfev), n_init + max_iter * log_mean(n_init, n_min))
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def current_to_pbest_bin(rng, X, n, arch, n_arch, order, p_num, Fi, CRi, U):
     """Trials U[:n] of current-to-pbest/1/bin with archive (module text), drawn in the C++
     code's order: pbest, r1, r2, j_rand, then one uniform per coordinate."""

@@ -62,7 +62,7 @@ from eosma.optim.rng import next_u64, rand, randint
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def walk_tables():
     """Per byte (bits read low to high, 1 = +1 step, 0 = −1): net sum, minimum and maximum
     of its 8 prefix sums."""
@@ -83,7 +83,7 @@ def walk_tables():
     return net, lo, hi
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def walk_state(rng, T, s, net, lo, hi):
     """One ±1 random walk of T steps from 0: (value after s steps, minimum, maximum)."""
     pos = 0
@@ -115,7 +115,7 @@ def walk_state(rng, T, s, net, lo, hi):
     return xs, mn, mx
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def shrink_ratio(t, T):
     """I of Eq. 2.10-2.11 as in ``Random_walk_around_antlion.m``."""
     ratio = 1.0
@@ -132,7 +132,7 @@ def shrink_ratio(t, T):
     return ratio
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def walk_around(rng, center, lb, ub, t, T, out, net, lo, hi):
     """Entry t of ``Random_walk_around_antlion(dim, T, lb, ub, center, t)`` into ``out``."""
     ratio = shrink_ratio(t, T)

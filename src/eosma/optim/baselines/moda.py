@@ -60,7 +60,7 @@ from eosma.optim.rng import rand
 RANK_DIVISOR = 20.0  # RankingProcess.m: r = (max - min) / 20
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def dragonfly_move(rng, X, DX, i, food, enemy, r, vmax, lb, ub, w, s, a, c, f, e):
     """Move dragonfly i in place (``MODA.m``'s loop body); returns its neighbour count."""
     N, D = X.shape
@@ -118,7 +118,7 @@ def dragonfly_move(rng, X, DX, i, food, enemy, r, vmax, lb, ub, w, s, a, c, f, e
     return nn
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def swarm_weights(t, T, w_max, w_min):
     """Inertia w and the common weight s = a = c = e of iteration t (``MODA.m``)."""
     w = w_max - t * ((w_max - w_min) / T)

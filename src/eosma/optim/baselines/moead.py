@@ -58,7 +58,7 @@ from eosma.optim.pareto import all_finite, budget_spent
 from eosma.optim.rng import randint
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _n_lattice(H, M):
     """C(H + M − 1, M − 1): the number of simplex-lattice weight vectors."""
     c = 1
@@ -67,7 +67,7 @@ def _n_lattice(H, M):
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def uniform_weights(N, M):
     """Simplex-lattice weights with the largest H giving at most N vectors (exactly N for
     M = 2: λ^i = (i/H, 1 − i/H), H = N − 1)."""
@@ -96,7 +96,7 @@ def uniform_weights(N, M):
     return W
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def neighbourhoods(W, T):
     """B(i): indices of the T weight vectors nearest to W[i] (Euclidean), nearest first."""
     N, M = W.shape
@@ -112,7 +112,7 @@ def neighbourhoods(W, T):
     return B
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def tchebycheff(f, w, z):
     """g^te(x | λ, z*) = max_k λ_k |f_k − z*_k| (+inf for a point with a non-finite value)."""
     g = 0.0

@@ -51,7 +51,7 @@ from eosma.optim.pareto import archive_stop, budget_spent
 from eosma.optim.rng import rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def select_leaders(idx, count, active, beta, rng):
     """Delta, beta and alpha rows of ``MOGWO.m`` (see the module docstring)."""
     for i in range(count):
@@ -70,7 +70,7 @@ def select_leaders(idx, count, active, beta, rng):
     return d, b, a
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _truncate(AX, AF, idx, count, capacity, edges, n_edges, alpha, gamma, rng):
     if count > capacity:
         count = grid_delete(AX, AF, idx, count, count - capacity, gamma, True, rng)

@@ -49,7 +49,7 @@ from eosma.optim.ops import archive_buffers, clip_bounds, evaluate_multi_budget
 from eosma.optim.pareto import archive_stop, archive_update, dominates, select_leader
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def pareto_memory(prey, F, prey_old, F_old):
     """Marine memory with dominance: a prey whose saved vector dominates its new one returns
     to the saved state; then the memory is refreshed."""
@@ -62,7 +62,7 @@ def pareto_memory(prey, F, prey_old, F_old):
     F_old[:, :] = F
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def elite_from_archive(AX, count, ranks, rng, elite):
     """Eq. 10 with an archive: each row of Elite is a member drawn by roulette on 1/congestion."""
     for i in range(elite.shape[0]):

@@ -57,7 +57,7 @@ from eosma.optim.pareto import archive_stop, archive_update, select_leader
 from eosma.optim.rng import rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def sorted_rates(F, order, S, NI):
     """The code's sort and normr: ``order`` (f1 order, stable), S the column-wise sorted F,
     NI[i] = S[i, 0] / ‖S[i, :]‖ (1/√M for a zero row)."""
@@ -72,7 +72,7 @@ def sorted_rates(F, order, S, NI):
         NI[i] = S[i, 0] / np.sqrt(s) if s > 0.0 else 1.0 / np.sqrt(M)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def white_hole_table(S, prefix_max):
     """Prefix maxima of the first column's cumulative sums of −S, and the roulette's total
     (the last entry of the column-wise cumsum, −Σ S[:, M−1]). Returns the total."""
@@ -89,7 +89,7 @@ def white_hole_table(S, prefix_max):
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def white_hole(prefix_max, total, rng):
     """``RouletteWheelSelection(-sorted_Inflation_rates)``: the first index whose cumulative
     sum exceeds rand·total (found on the prefix maxima by bisection), else 0."""

@@ -77,7 +77,7 @@ def _replaces(F_new, F_old, rng):
     return rand(rng) < 0.5
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _regrid(AX, AF, idx, count, capacity, n_edges, alpha, gamma, rng):
     """Yarpiz ``mopso.m``: rebuild the grid, index the members, delete the extra ones."""
     edges = grid_create(AF, count, n_edges, alpha)

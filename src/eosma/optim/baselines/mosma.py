@@ -85,7 +85,7 @@ _EPS = np.finfo(np.float64).eps
 _LEADER_FRACTION = 0.1
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def nds_weights(F, W, rng):
     """Eq. 2.5–2.6 on the crowded-comparison order: W[i, j] = 1 ± r·log10(rank_i / (R + eps)
     + 1), + for the better half (1-based position ≤ N/2), R the largest front index."""
@@ -106,7 +106,7 @@ def nds_weights(F, W, rng):
     draw_weights(W, order, scale, rng)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def food_index(AF, count, rng):
     """An archive member drawn uniformly among the ⌈10 %⌉ of largest crowding distance."""
     d = crowding_distance(AF[:count])
@@ -115,7 +115,7 @@ def food_index(AF, count, rng):
     return order[randint(rng, k)]
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def archive_merge(AX, AF, count, X, F, capacity):
     """Archive ∪ population → non-dominated, duplicate-free, at most ``capacity`` members by
     crowding distance. AX, AF need capacity + N rows. Returns the new count."""
@@ -129,7 +129,7 @@ def archive_merge(AX, AF, count, X, F, capacity):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _elite_order(F):
     """Rows of F (finite first) by front, stable; the last front that fills N is the caller's
     to cut: returns (order, rank, crowding) with each front's members in index order."""
@@ -148,7 +148,7 @@ def _elite_order(F):
     return np.argsort(rank, kind="mergesort"), rank, crowd
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _elite_select(RX, RF, N, EX, EF):
     """cleanup_batspop: the best N rows of (RX, RF) into (EX, EF), full fronts in order, the
     front that overflows by crowding distance, descending (stable)."""

@@ -47,7 +47,7 @@ from eosma.optim.ops import (
 from eosma.optim.rng import rand, randn
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _memory(prey, f, prey_old, f_old):
     """Marine memory: a worse prey returns to its saved state; then the memory is refreshed."""
     N = f.shape[0]
@@ -59,7 +59,7 @@ def _memory(prey, f, prey_old, f_old):
     f_old[:] = f
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def mpa_schedule(it, max_iter):
     """The phase (1, 2 or 3) and CF = (1 − t/T)^(2t/T) at the code's counter Iter = it
     (0 … max_t − 1): phase 1 while Iter < T/3, phase 2 while T/3 < Iter < 2T/3, else 3."""
@@ -97,7 +97,7 @@ def prey_move(prey, i, elite, phase, P, CF, sigma, rng):
             prey[i, j] = e + P * CF * (RL * (RL * e - prey[i, j]))
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def fads_effect(prey, lb, ub, CF, fads, step, perm1, perm2, rng):
     """Eq. 16 with one draw per iteration: with probability FADs, U = rand < FADs per prey and
     dimension adds CF·(X_min + R·(X_max − X_min)); otherwise every prey moves by

@@ -44,7 +44,7 @@ from eosma.optim.pareto import archive_stop, archive_update, select_leader
 from eosma.optim.rng import rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def salp_chain_move(X, food, c1, lb, ub, rng):
     """Eq. 3.1 for the leaders (first half), Eq. 3.4 for the followers, in chain order."""
     N, D = X.shape

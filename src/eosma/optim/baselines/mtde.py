@@ -73,7 +73,7 @@ from eosma.optim.rng import permutation, randint
 _R, _L, _G = 0, 1, 2
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _keep_parent_mask(rng, count, pos, keep):
     """keep[j] = True for ``count`` random coordinates (the 1s of one row of the code's M)."""
     D = keep.shape[0]

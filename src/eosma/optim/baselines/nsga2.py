@@ -55,7 +55,7 @@ from eosma.optim.pareto import all_finite, budget_spent
 from eosma.optim.rng import permutation, rand
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _crowded_tournament(a, b, rank, crowd, rng):
     """Winner of a binary tournament on the crowded-comparison operator ≺n."""
     if rank[a] < rank[b]:
@@ -69,7 +69,7 @@ def _crowded_tournament(a, b, rank, crowd, rng):
     return a if rand(rng) <= 0.5 else b
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _make_new_pop(P, rank, crowd, lb, ub, eta_c, pc, eta_m, pm, rng, Q):
     """Q = make-new-pop(P): tournaments, SBX, polynomial mutation."""
     N, D = P.shape
@@ -97,7 +97,7 @@ def _make_new_pop(P, rank, crowd, lb, ub, eta_c, pc, eta_m, pm, rng, Q):
     clip_bounds(Q, lb, ub)
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _survive(RX, RF, n_r, N, P, F, rank, crowd):
     """P_{t+1}: the best N of the first n_r rows of R by fronts, then crowding distance.
     Writes P, F and the survivors' rank and crowding (as computed in R)."""

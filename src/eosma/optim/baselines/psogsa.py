@@ -49,7 +49,7 @@ from eosma.optim.rng import rand, randn
 _EPS = np.finfo(np.float64).eps
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _masses(f, M, gsa_force):
     """Gravitational masses M from the fitness f (minimisation); ``gsa_force``: GSA's printed
     rule, else the released code's."""
@@ -76,7 +76,7 @@ def _masses(f, M, gsa_force):
         M[i] *= scale
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _acceleration(rng, X, M, G, gsa_force, acc):
     N, D = X.shape
     for i in range(N):

@@ -92,7 +92,7 @@ from eosma.optim.rng import rand, randint
 _THETA = 1e-12  # the code's rotation parameter of its orthogonal matrix
 
 
-@njit(cache=True)
+@njit(cache=True, inner=True)
 def _rotation(rng, A, perm):
     """The SASS code's orthogonal matrix: identity, with [[sin θ, cos θ], [−cos θ, sin θ]]
     in the coordinate pairs (l_1, l_2), (l_3, l_4), … of a random permutation l."""
