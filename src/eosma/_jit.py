@@ -9,10 +9,10 @@ points its disk cache at eosma's folder (:mod:`eosma._cache`), makes every recor
 numba dispatcher with its options, and puts the dispatchers in place of the records in every
 eosma module's namespace and in the kernels' closures. It does the same for the stand-ins
 ``prange``, ``uint64`` and ``objmode``, so numba then sees its own objects, as if the modules
-had imported them from numba. Kernels declared after that are dispatchers at once. A
-:class:`Kernel` that is still held somewhere (a user's module, a registry) forwards calls and
-attributes to its dispatcher, ``_numba_type_`` among them, so numba types it as that
-dispatcher inside a user's own kernel.
+had imported them from numba. Kernels declared after that are dispatchers at once (inner ones
+stay kernels, see below). A :class:`Kernel` that is still held somewhere (a user's module, a
+registry) forwards calls and attributes to its dispatcher, ``_numba_type_`` among them, so
+numba types it as that dispatcher inside a user's own kernel.
 
 An *inner* kernel (``njit(inner=True)``), a helper that kernels call, compiles without the two
 entry points numba gives every function for calls from Python (its ``cpython`` and ``cfunc``

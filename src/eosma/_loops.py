@@ -63,8 +63,8 @@ def _before(a, b):
 @njit(cache=True, inner=True)
 def stable_argsort(f):
     """The indices that sort f ascending, equal values in index order: NumPy's
-    ``argsort(kind="mergesort")``. A bottom-up merge sort, O(N log N), written as one merge loop
-    (a third less compile time than three)."""
+    ``argsort(kind="mergesort")``. A bottom-up merge sort, O(N log N), with one merge loop
+    per pair of runs (a third less compile time than a loop per run and one for the rest)."""
     n = f.shape[0]
     order = np.empty(n, dtype=np.int64)
     for i in range(n):

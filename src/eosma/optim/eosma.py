@@ -42,7 +42,7 @@ from __future__ import annotations
 import numpy as np
 
 from eosma._jit import njit
-from eosma._loops import copy_mat, copy_vec
+from eosma._loops import copy_mat, copy_vec, fill_vec
 from eosma.checks import Param
 from eosma.optim.base import AlgorithmSpec
 from eosma.optim.baselines.sma import slime_weight_scale
@@ -130,19 +130,16 @@ def eosma_kernel(problem, lb, ub, X, max_iter, max_nfev, target, rng, params):
     X_old = X.copy()
     f = np.empty(N)
     pbest = X.copy()
-    # np.empty and plain loops, not np.full / np.zeros: five library compiles fewer (issue 11)
+    # np.empty and fill_vec, not np.full / np.zeros: five library compiles fewer (issue 11)
     pfit = np.empty(N)
-    for i in range(N):
-        pfit[i] = np.inf
+    fill_vec(pfit, np.inf)
     gbest = X[0].copy()
     gfit = np.inf
     pool = np.empty((5, D))  # the four best points and their mean (Eq. 7)
-    pool_f = np.empty(4)
     for k in range(5):
-        for j in range(D):
-            pool[k, j] = 0.0
-    for k in range(4):
-        pool_f[k] = np.inf
+        fill_vec(pool[k], 0.0)
+    pool_f = np.empty(4)
+    fill_vec(pool_f, np.inf)
     w_scale = np.empty(N)  # set by slime_weight_scale before its first use
     history = np.empty(max_iter)
     nfev = 0
