@@ -6,6 +6,10 @@ from hypothesis import settings
 
 from eosma.kinematics import get_robot
 
+# The command line compiles an algorithm's helpers in a second process on a first run
+# (eosma.precompile); in tests, which run on every core already, only its own tests do.
+os.environ.setdefault("EOSMA_PRECOMPILE", "0")
+
 # Generated-input tests: a small, fixed set of examples by default; HYPOTHESIS_PROFILE=long
 # for a longer random search on demand.
 settings.register_profile("fast", max_examples=30, deadline=None, derandomize=True,

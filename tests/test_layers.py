@@ -23,7 +23,9 @@ ALLOWED = {
     "trajectory": {"kinematics"},
     "bench": {"kinematics", "objectives", "optim", "ik", "root"},  # root: __version__
     "warmup": {"kinematics", "objectives", "optim", "ik"},
-    "cli": {"kinematics", "objectives", "optim", "ik", "trajectory", "bench", "warmup", "root"},
+    "precompile": {"kinematics", "objectives", "optim", "ik", "root"},  # root: CACHE_FOLDER
+    "cli": {"kinematics", "objectives", "optim", "ik", "trajectory", "bench", "warmup",
+            "precompile", "root"},
     "root": {"kinematics", "objectives", "optim", "ik"},
 }
 

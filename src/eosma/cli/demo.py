@@ -42,7 +42,9 @@ def cmd_warmup(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik
     from eosma.kinematics import euler_eq26, get_robot
+    from eosma.precompile import start as start_precompile
 
+    start_precompile("EOSMA")  # the kernel's helpers on a second core, if not cached
     chain = get_robot("paper7dof")
     start = np.deg2rad(DEMO_START_DEG)
     T0 = chain.fk(start)
@@ -55,7 +57,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     print("  eosma EOSMA:    the paper's method, scenario 2, Eq. 31 penalty w = 1e-15 from θ1")
     print("  eosma EOSMA-LM: eosma's hybrid, the rotation Rx(0)·Ry(0)·Rz(0) = I, closest solution "
           "by null-space descent towards θ1")
-    print("  (a first run compiles the paper's EOSMA, 6–12 s on 2 cores; later runs load it)",
+    print("  (a first run compiles the paper's EOSMA, 7–10 s on 2 cores; later runs load it)",
           flush=True)
     runs = [("EOSMA", solve_ik(chain, DEMO_TARGET, mode="pose", method="EOSMA", metric="euler",
                                seed=args.seed, penalty=1e-15, q_ref=start)),

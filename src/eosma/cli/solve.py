@@ -95,6 +95,7 @@ def cmd_fk(args: argparse.Namespace) -> int:
 
 def cmd_solve(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik
+    from eosma.precompile import start as start_precompile
 
     if args.targets_file:
         return _solve_batch(args)
@@ -103,6 +104,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
     if args.target is None and args.matrix_json is None:
         raise InputError("give the target: --target X Y Z [A B G], --target X Y Z --quat W X "
                          "Y Z, --matrix-json FILE, or many in --targets-file FILE")
+    start_precompile(args.method)  # a registry algorithm's helpers on a second core
     chain = chain_of(args)
     target = parse_target(args, chain)
     oriented = target.ndim == 2 or target.shape[0] == 6

@@ -1,0 +1,197 @@
+"""Compile an optimizer's helpers in a second process while this one compiles the rest (issue 11:
+a first run in seconds).
+
+A first solve with one of the registry's algorithms compiles its kernel, and before that each
+helper the kernel calls (bound repair, greedy selection, the generator, …) and the objective
+with its forward kinematics. numba compiles one function at a time, so one core does all of it
+while a second one idles. The helpers do not depend on the problem: their argument types are
+arrays and scalars that the kernel's code fixes, listed per algorithm in
+``eosma/precompile/signatures.json`` (written by ``python -m eosma.precompile --record``; a
+test fails when it is stale). :func:`start` launches ``python -m eosma.precompile NAME``, which
+compiles them into eosma's disk cache (:mod:`eosma._cache`) while this process compiles the
+objective. numba looks in the cache before it compiles a function, so this process loads each
+helper that the other one has finished and compiles the rest itself (a race costs only the
+saving). The machine code is that of a one-process compile: numba links a cached helper's
+bitcode into its caller as it links a fresh one.
+
+The command line starts it (``eosma demo``, ``solve --method NAME``, ``pareto``) where some
+helper is not in the cache yet and two or more cores are free to this process;
+``EOSMA_PRECOMPILE=0`` turns it off. A running helper process is stopped when this one exits.
+"""
+
+from __future__ import annotations
+
+import atexit
+import importlib
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+Entry = tuple[str, str, tuple[str, ...]]  # module, kernel name, argument types (numba reprs)
+SIGNATURES = Path(__file__).with_name("signatures.json")
+
+
+def helper_signatures() -> dict[str, list[Entry]]:
+    """The recorded table (``signatures.json`` beside this module): algorithm → its helpers."""
+    table = json.loads(SIGNATURES.read_text(encoding="utf-8"))
+    return {name: [(m, k, tuple(sig)) for m, k, sig in entries]
+            for name, entries in table.items()}
+
+
+def _entries(method: str) -> list[Entry] | None:
+    table = helper_signatures()
+    names = {name.upper(): name for name in table}
+    name = names.get(method.upper()) if isinstance(method, str) else None
+    return None if name is None else table[name]
+
+
+def _cached(folder: Path) -> set[str]:
+    """``module.function`` of each function numba's cache in ``folder`` holds (numba names its
+    index ``<module's last part>.<function>-<line>.py<version>.nbi``)."""
+    return {path.name.rsplit("-", 1)[0] for path in folder.rglob("*.nbi")}
+
+
+def _cores() -> int:
+    affinity = getattr(os, "sched_getaffinity", None)
+    return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
+
+
+def start(method: str) -> subprocess.Popen | None:
+    """Compile ``method``'s helpers in a background process where that pays (see the module
+    text); returns the process, or None where nothing was started."""
+    if os.environ.get("EOSMA_PRECOMPILE", "") == "0" or _cores() < 2:
+        return None
+    try:
+        entries = _entries(method)
+    except (OSError, ValueError):  # an install without its table: solve as before
+        return None
+    if not entries:
+        return None
+    import eosma
+
+    cached = _cached(eosma.CACHE_FOLDER)
+    if all(f"{m.rpartition('.')[2]}.{k}" in cached for m, k, _ in entries):
+        return None
+    try:
+        process = subprocess.Popen([sys.executable, "-m", "eosma.precompile", method],
+                                   stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.DEVNULL)
+    except OSError:
+        return None
+    atexit.register(_stop, process)
+    return process
+
+
+def _stop(process: subprocess.Popen) -> None:
+    if process.poll() is None:
+        process.terminate()  # numba writes each cache file whole (a rename), so none is torn
+        process.wait()
+
+
+def parse_types(signature: tuple[str, ...]) -> tuple:
+    """numba's types from their reprs (as :func:`record` writes them)."""
+    from numba.core import types
+
+    return tuple(eval(t, {"__builtins__": {}}, vars(types)) for t in signature)
+
+
+def compile_helpers(method: str) -> int:
+    """Compile ``method``'s listed helpers for their listed argument types (numba saves each to
+    its disk cache); returns how many compiled. A helper whose types no longer type-check is
+    skipped: the solve compiles it as usual."""
+    from eosma._jit import load_numba
+
+    load_numba()
+    done = 0
+    for module, kernel, signature in _entries(method) or []:
+        dispatcher = getattr(importlib.import_module(module), kernel).dispatcher
+        try:
+            dispatcher.compile(parse_types(signature))
+        except Exception:  # a stale entry, see above
+            continue
+        done += 1
+    return done
+
+
+def record(method: str) -> list[Entry]:
+    """The helpers that a first solve with ``method`` compiles, in this process (run it in a
+    fresh one with an empty cache): a position and a pose solve of the paper's arm, or a
+    Pareto front for a multi-objective algorithm. Left out: helpers given the problem record
+    (a tuple), whose types depend on the problem, and those given a literal (numba compiles a
+    specialization per constant, and its type has no repr to read back)."""
+    from numba.core import types
+
+    from eosma import _jit
+    from eosma._tiers import compiled_only
+    from eosma.ik import solve_ik
+    from eosma.ik.pareto import pareto_ik
+    from eosma.optim import get_algorithm
+
+    spec = get_algorithm(method)
+    pop = max(spec.min_pop_size, 10)
+    pose = [0.5, -0.25, 0.75, 0.0, 0.0, 0.0]
+    with compiled_only():
+        if spec.multiobjective:
+            pareto_ik("paper7dof", pose, method=spec.name, seed=0, pop_size=pop, max_iter=2)
+        else:
+            for target, metric in (([0.5, -0.75, 0.75], "geodesic"), (pose, "euler"),
+                                   (pose, "geodesic")):
+                solve_ik("paper7dof", target, method=spec.name, metric=metric, seed=0,
+                         pop_size=pop, max_iter=2, max_failures=1)
+    found: list[Entry] = []
+    for kernel in _jit._kernels:
+        if not kernel.inner or kernel.dispatcher is None:
+            continue
+        for sig in kernel.dispatcher.signatures:
+            if not any(isinstance(t, types.BaseTuple | types.Literal) for t in sig):
+                found.append((kernel.py_func.__module__, kernel.py_func.__qualname__,
+                              tuple(repr(t) for t in sig)))
+    return found
+
+
+def record_all(names: list[str]) -> dict[str, list[Entry]]:
+    """:func:`record` for each name, each in a fresh process with an empty numba cache."""
+    out: dict[str, list[Entry]] = {}
+    for name in names:
+        with tempfile.TemporaryDirectory() as cache:
+            found = Path(cache) / "found.json"
+            subprocess.run([sys.executable, "-m", "eosma.precompile", "--record-one", name,
+                            str(found)], env={**os.environ, "NUMBA_CACHE_DIR": cache},
+                           check=True)
+            out[name] = [(m, k, tuple(s)) for m, k, s in json.loads(found.read_text())]
+    return out
+
+
+def write_signatures(table: dict[str, list[Entry]], path: Path = SIGNATURES) -> None:
+    """Write the table as :func:`helper_signatures` reads it, one helper per line."""
+    blocks = []
+    for name, entries in table.items():
+        rows = ",\n".join(f"  {json.dumps([m, k, list(sig)])}" for m, k, sig in entries)
+        blocks.append(f" {json.dumps(name)}: [\n{rows}\n ]")
+    path.write_text("{\n" + ",\n".join(blocks) + "\n}\n", encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> Any:
+    """``python -m eosma.precompile NAME`` (compile NAME's helpers), ``--record-one NAME FILE``
+    (write what a first solve with NAME compiles to FILE, as JSON) or ``--record`` (rewrite
+    ``signatures.json`` for every built-in algorithm)."""
+    import gc
+
+    args = sys.argv[1:] if argv is None else argv
+    if args == ["--record"]:
+        from eosma.optim import algorithm_names
+
+        write_signatures(record_all(algorithm_names(builtin=True)))
+        return 0
+    if len(args) == 3 and args[0] == "--record-one":
+        Path(args[2]).write_text(json.dumps(record(args[1])), encoding="utf-8")
+        return 0
+    if len(args) == 1:
+        gc.disable()  # a short-lived process that builds numba's long-lived objects
+        compile_helpers(args[0])
+        return 0
+    raise SystemExit("usage: python -m eosma.precompile NAME | --record-one NAME FILE | --record")

@@ -1,0 +1,130 @@
+"""Helpers compiled in a second process (eosma.precompile): the recorded types are the ones a
+first solve compiles, a precompiled cache spares the solve those compiles and gives the same
+bits, and the command line starts the second process only where it pays."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+from numba.core import types
+
+import eosma
+from eosma import precompile
+from eosma._cache import cache_folder
+from eosma._jit import Kernel
+from eosma.optim import algorithm_names
+
+# A first EOSMA pose solve as `eosma demo` runs it; prints the eosma functions it compiled
+# and the result's bits.
+FIRST_SOLVE = (
+    "import json, numpy as np, eosma\n"
+    "from numba.core import event\n"
+    "names = []\n"
+    "class L(event.Listener):\n"
+    "    def on_start(self, ev):\n"
+    "        f = ev.data['dispatcher'].py_func\n"
+    "        if f.__module__.startswith('eosma'): names.append(f.__qualname__)\n"
+    "    def on_end(self, ev): pass\n"
+    "with event.install_listener('numba:compile', L()):\n"
+    "    res = eosma.solve_ik('paper7dof', [0.5, -0.75, 0.75, 0, 0, 0], method='EOSMA',\n"
+    "                         metric='euler', seed=3, max_iter=20)\n"
+    "print(json.dumps([names, res.q.tobytes().hex(), float(res.fitness).hex()]))\n")
+
+
+def _run(args: list[str], cache, **env: str) -> str:
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, check=True,
+                          env={**os.environ, "NUMBA_CACHE_DIR": str(cache), **env}).stdout
+
+
+def test_every_entry_names_an_inner_helper_and_numba_types():
+    table = precompile.helper_signatures()
+    assert set(table) == set(algorithm_names(builtin=True)), \
+        "run python -m eosma.precompile --record after adding or renaming an algorithm"
+    for entries in table.values():
+        assert entries
+        for module, name, signature in entries:
+            kernel = getattr(__import__(module, fromlist=[name]), name)
+            assert isinstance(kernel, Kernel) and kernel.inner, (module, name)
+            parsed = precompile.parse_types(signature)
+            assert all(isinstance(t, types.Type) for t in parsed)
+            assert not any(isinstance(t, types.BaseTuple) for t in parsed)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["EOSMA", "MOEOSMA"])  # eosma demo's, eosma pareto's
+def test_the_recorded_types_are_those_a_first_solve_compiles(name, tmp_path):
+    """Fails when a kernel change leaves the table stale: run python -m eosma.precompile
+    --record."""
+    out = tmp_path / "found.json"
+    _run(["-m", "eosma.precompile", "--record-one", name, str(out)], tmp_path)
+    found = json.loads(out.read_text())
+    assert [(m, k, tuple(s)) for m, k, s in found] == precompile.helper_signatures()[name]
+
+
+@pytest.mark.slow
+def test_a_precompiled_cache_spares_the_first_solve_its_helpers_with_the_same_bits(
+        tmp_path, monkeypatch):
+    shared, alone = tmp_path / "shared", tmp_path / "alone"
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(shared))
+    monkeypatch.setenv("EOSMA_PRECOMPILE", "1")
+    monkeypatch.setattr(eosma, "CACHE_FOLDER", cache_folder(eosma.__version__))
+    monkeypatch.setattr(precompile, "_cores", lambda: 2)
+    process = precompile.start("eosma")  # case-insensitive, as the CLI's --method
+    assert process is not None
+    assert process.wait(timeout=300) == 0
+    assert precompile.start("EOSMA") is None  # everything cached: nothing to start
+    names, q, fun = json.loads(_run(["-c", FIRST_SOLVE], shared))
+    helpers = {name for _, name, _ in precompile.helper_signatures()["EOSMA"]}
+    assert "eosma_kernel" in names and not helpers & set(names)
+    assert [q, fun] == json.loads(_run(["-c", FIRST_SOLVE], alone))[1:]
+
+
+def test_nothing_starts_where_it_cannot_pay(tmp_path, monkeypatch):
+    monkeypatch.setattr(eosma, "CACHE_FOLDER", tmp_path)  # empty: nothing cached
+    monkeypatch.setattr(precompile, "_cores", lambda: 2)
+    monkeypatch.setenv("EOSMA_PRECOMPILE", "0")
+    assert precompile.start("EOSMA") is None
+    monkeypatch.setenv("EOSMA_PRECOMPILE", "1")
+    for name in ("EOSMA-LM", "no-such-algorithm", ""):  # twins first / the CLI's error
+        assert precompile.start(name) is None
+    monkeypatch.setattr(precompile, "_cores", lambda: 1)
+    assert precompile.start("EOSMA") is None
+    monkeypatch.setattr(precompile, "_cores", lambda: 2)
+    monkeypatch.setattr(precompile, "SIGNATURES", tmp_path / "missing.json")
+    assert precompile.start("EOSMA") is None
+
+
+class _SolveCalledError(Exception):
+    pass
+
+
+@pytest.mark.parametrize(("argv", "method"), [
+    (["demo"], "EOSMA"),
+    (["solve", "--robot", "panda", "--method", "sma", "--target", "0.4", "0.1", "0.5"], "sma"),
+    (["solve", "--robot", "panda", "--target", "0.4", "0.1", "0.5"], "EOSMA-LM"),
+    (["pareto", "--robot", "paper7dof", "--target", "0.5", "-0.25", "0.75", "0", "0", "0"],
+     "MOEOSMA"),
+    (["pareto", "--robot", "paper7dof", "--algorithm", "mopso", "--target", "0.5", "-0.25",
+      "0.75", "0", "0", "0"], "mopso"),
+])
+def test_the_cli_starts_it_before_its_first_solve(argv, method, monkeypatch):
+    from eosma import ik
+    from eosma.cli import main
+    from eosma.ik import pareto
+
+    calls = []
+
+    def solve(*args, **kwargs):
+        calls.append("solve")
+        raise _SolveCalledError
+
+    monkeypatch.setattr(precompile, "start", calls.append)
+    monkeypatch.setattr(ik, "solve_ik", solve)
+    monkeypatch.setattr(pareto, "pareto_ik", solve)
+    with pytest.raises(_SolveCalledError):
+        main(argv)
+    assert calls == [method, "solve"]
