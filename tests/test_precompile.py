@@ -5,9 +5,6 @@ bits, and the command line starts the second process only where it pays."""
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 
 import pytest
 from numba.core import types
@@ -17,27 +14,16 @@ from eosma import precompile
 from eosma._cache import cache_folder
 from eosma._jit import Kernel
 from eosma.optim import algorithm_names
+from tests.support.helpers import COMPILE_NAMES, run_fresh
 
 # A first EOSMA pose solve as `eosma demo` runs it; prints the eosma functions it compiled
 # and the result's bits.
 FIRST_SOLVE = (
-    "import json, numpy as np, eosma\n"
-    "from numba.core import event\n"
-    "names = []\n"
-    "class L(event.Listener):\n"
-    "    def on_start(self, ev):\n"
-    "        f = ev.data['dispatcher'].py_func\n"
-    "        if f.__module__.startswith('eosma'): names.append(f.__qualname__)\n"
-    "    def on_end(self, ev): pass\n"
+    "import json, numpy as np, eosma\n" + COMPILE_NAMES +
     "with event.install_listener('numba:compile', L()):\n"
     "    res = eosma.solve_ik('paper7dof', [0.5, -0.75, 0.75, 0, 0, 0], method='EOSMA',\n"
     "                         metric='euler', seed=3, max_iter=20)\n"
     "print(json.dumps([names, res.q.tobytes().hex(), float(res.fitness).hex()]))\n")
-
-
-def _run(args: list[str], cache, **env: str) -> str:
-    return subprocess.run([sys.executable, *args], capture_output=True, text=True, check=True,
-                          env={**os.environ, "NUMBA_CACHE_DIR": str(cache), **env}).stdout
 
 
 def test_every_entry_names_an_inner_helper_and_numba_types():
@@ -60,7 +46,7 @@ def test_the_recorded_types_are_those_a_first_solve_compiles(name, tmp_path):
     """Fails when a kernel change leaves the table stale: run python -m eosma.precompile
     --record."""
     out = tmp_path / "found.json"
-    _run(["-m", "eosma.precompile", "--record-one", name, str(out)], tmp_path)
+    run_fresh(["-m", "eosma.precompile", "--record-one", name, str(out)], tmp_path)
     found = json.loads(out.read_text())
     assert [(m, k, tuple(s)) for m, k, s in found] == precompile.helper_signatures()[name]
 
@@ -77,10 +63,10 @@ def test_a_precompiled_cache_spares_the_first_solve_its_helpers_with_the_same_bi
     assert process is not None
     assert process.wait(timeout=300) == 0
     assert precompile.start("EOSMA") is None  # everything cached: nothing to start
-    names, q, fun = json.loads(_run(["-c", FIRST_SOLVE], shared))
+    names, q, fun = json.loads(run_fresh(["-c", FIRST_SOLVE], shared))
     helpers = {name for _, name, _ in precompile.helper_signatures()["EOSMA"]}
     assert "eosma_kernel" in names and not helpers & set(names)
-    assert [q, fun] == json.loads(_run(["-c", FIRST_SOLVE], alone))[1:]
+    assert [q, fun] == json.loads(run_fresh(["-c", FIRST_SOLVE], alone))[1:]
 
 
 def test_nothing_starts_where_it_cannot_pay(tmp_path, monkeypatch):

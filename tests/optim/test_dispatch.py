@@ -2,9 +2,6 @@
 compiles neither the test functions nor the object-mode callback, and one compiled for a test
 function compiles no kinematics; both layouts still evaluate what they did."""
 
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -12,12 +9,7 @@ import pytest
 from eosma import get_robot
 from eosma.ik import ik_problem
 from eosma.objectives import Problem, dispatch
-
-
-def _cold(script: str, cache) -> str:
-    """The output of ``script`` in a fresh process with the empty numba cache ``cache``."""
-    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          check=True, env={**os.environ, "NUMBA_CACHE_DIR": str(cache)}).stdout
+from tests.support.helpers import COMPILE_NAMES, run_fresh
 
 
 def test_the_layouts_differ_in_length_for_the_compiled_branch():
@@ -50,13 +42,8 @@ def test_an_ik_problem_compiles_only_the_kinematics(tmp_path):
     object-mode block) and no test function; a test function compiles no FK."""
     script = (
         "import numpy as np, eosma\n"
-        "from numba.core import event\n"
         "from eosma.ik import ik_problem\n"
-        "from eosma.objectives import Problem\n"
-        "names = []\n"
-        "class L(event.Listener):\n"
-        "    def on_start(self, ev): names.append(ev.data['dispatcher'].py_func.__name__)\n"
-        "    def on_end(self, ev): pass\n"
+        "from eosma.objectives import Problem\n" + COMPILE_NAMES +
         "arm = eosma.get_robot('panda')\n"
         "T = np.eye(4); T[:3, 3] = 0.4\n"
         "problem = ik_problem(arm, T, mode='pose')\n"
@@ -68,7 +55,7 @@ def test_an_ik_problem_compiles_only_the_kinematics(tmp_path):
         "with event.install_listener('numba:compile', L()):\n"
         "    Problem.test_function('rastrigin', 4)(np.zeros((3, 4)))\n"
         "print(int('test_function_value' in names), int('fk_population' in names))\n")
-    assert _cold(script, tmp_path).split() == ["1", "0", "1", "1", "0"]
+    assert run_fresh(["-c", script], tmp_path).split() == ["1", "0", "1", "1", "0"]
 
 
 @pytest.mark.slow
@@ -78,14 +65,7 @@ def test_a_first_eosma_solve_compiles_each_function_once(tmp_path):
     rotation helper given 23 and 45) and one ``rotation_angle`` for the objective and the
     result (issue 11: each compile is 0.05–0.2 s of a first run)."""
     script = (
-        "import collections, numpy as np, eosma\n"
-        "from numba.core import event\n"
-        "names = []\n"
-        "class L(event.Listener):\n"
-        "    def on_start(self, ev):\n"
-        "        f = ev.data['dispatcher'].py_func\n"
-        "        if f.__module__.startswith('eosma'): names.append(f.__qualname__)\n"
-        "    def on_end(self, ev): pass\n"
+        "import collections, numpy as np, eosma\n" + COMPILE_NAMES +
         "arm = eosma.get_robot('paper7dof')\n"
         "with event.install_listener('numba:compile', L()):\n"
         "    res = eosma.solve_ik(arm, [0.5, -0.75, 0.75, 0, 0, 0], method='EOSMA',\n"
@@ -93,4 +73,4 @@ def test_a_first_eosma_solve_compiles_each_function_once(tmp_path):
         "print(res.rotation_error is not None)\n"
         "print(sorted(n for n, k in collections.Counter(names).items() if k > 1))\n"
         "print(int('eosma_kernel' in names), int('rotation_angle' in names))\n")
-    assert _cold(script, tmp_path).split("\n")[:3] == ["True", "[]", "1 1"]
+    assert run_fresh(["-c", script], tmp_path).split("\n")[:3] == ["True", "[]", "1 1"]

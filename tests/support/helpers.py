@@ -1,5 +1,9 @@
 """Helpers shared by several test modules."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 
 from eosma.objectives import Problem
@@ -81,3 +85,21 @@ def interrupt_then_resume(spec, out, error, n_tasks: int) -> int:
     summary = run_experiment(spec, out, workers=2)
     assert (summary.done_before, summary.done_now) == (kept, n_tasks - kept)
     return kept
+
+
+# A script's opening that records, in ``names``, every eosma function numba compiles while a
+# block runs under ``with event.install_listener('numba:compile', L()):``.
+COMPILE_NAMES = (
+    "from numba.core import event\n"
+    "names = []\n"
+    "class L(event.Listener):\n"
+    "    def on_start(self, ev):\n"
+    "        f = ev.data['dispatcher'].py_func\n"
+    "        if f.__module__.startswith('eosma'): names.append(f.__qualname__)\n"
+    "    def on_end(self, ev): pass\n")
+
+
+def run_fresh(args: list[str], cache, **env: str) -> str:
+    """The output of ``python *args`` in a fresh process whose numba cache is ``cache``."""
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, check=True,
+                          env={**os.environ, "NUMBA_CACHE_DIR": str(cache), **env}).stdout
