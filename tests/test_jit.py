@@ -116,6 +116,33 @@ def test_inner_helpers_compile_without_python_entries_and_python_may_still_call_
                                        "Kernel 2 3"]
 
 
+def test_a_helper_given_constants_and_variables_compiles_once():
+    """numba specializes a function on each constant argument; an inner helper does not, so
+    ``n = 0`` before a loop and a count after it, or a flag given as True and as False, share
+    one compile, with the same results as the constants give."""
+    code = """if True:
+        import pickle
+        from numba import njit
+        import eosma._jit as jit
+
+        @jit.njit(cache=False, inner=True)
+        def scaled(x, k, negate):
+            return -x * k if negate else x * k
+
+        @njit
+        def calls(x, n):
+            count = 0
+            total = scaled(x, count, False)
+            for i in range(n):
+                count += 1
+            return total + scaled(x, 3, True) + scaled(x, count, False) + scaled(x, n, True)
+
+        print(calls(2.0, 4), len(scaled.signatures), scaled.signatures[0],
+              type(pickle.loads(pickle.dumps(scaled.dispatcher))).__name__)
+    """
+    assert _run(code) == "-6.0 1 (float64, int64, bool) HelperDispatcher"
+
+
 @pytest.mark.slow
 def test_eosmas_own_python_code_never_calls_an_inner_helper():
     """A call from Python would compile an uncached copy in each process: EOSMA, L-SHADE (whose

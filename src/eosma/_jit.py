@@ -24,7 +24,9 @@ the FK and the IK kernels). numba's dispatcher for an inner one would crash the
 interpreter if Python called it, so it stays a :class:`Kernel` in every namespace: kernels
 compile against the wrapper-less dispatcher (``_numba_type_``), and a call from Python goes to
 a second dispatcher with the wrappers, compiled on that first call and not cached (tests and
-debugging call helpers so; solves never do).
+debugging call helpers so; solves never do). An inner kernel's dispatcher also types a call
+by its arguments' types, not their constant values (:func:`_helper_dispatcher`), so that it
+compiles once however it is called.
 """
 
 from __future__ import annotations
@@ -74,6 +76,8 @@ class Kernel:
         if self.inner:  # numba's own options, if not in its type stubs
             options.update(no_cpython_wrapper=True, no_cfunc_wrapper=True)
         self.dispatcher = numba.njit(**options)(self.py_func)
+        if self.inner:
+            self.dispatcher.__class__ = _helper_dispatcher()
 
     def compiled(self) -> Any:
         """The numba dispatcher that Python may call (numba loaded on first use)."""
@@ -106,6 +110,31 @@ class Kernel:
 
     def __repr__(self) -> str:
         return f"<eosma kernel {self.py_func.__qualname__}>"
+
+
+def _helper_dispatcher() -> type:
+    """numba's dispatcher class, but a call from a kernel is typed by its arguments' types, not
+    by their constant values: numba compiles a function once more for each constant it is
+    given (``Literal[int](0)``, ``Literal[bool](True)``), and a helper called with ``0`` once and
+    with a count after (``n_arch = 0`` before a loop) compiled twice (issue 11). A helper's
+    code is the same for any value, so one compile serves all."""
+    global HelperDispatcher
+    if HelperDispatcher is None:
+        from numba.core import types
+        from numba.core.registry import CPUDispatcher
+
+        class _Helper(CPUDispatcher):
+            def get_call_template(self, args: Any, kws: Any) -> Any:
+                return super().get_call_template(
+                    [types.unliteral(a) for a in args],
+                    {k: types.unliteral(v) for k, v in kws.items()})
+
+        _Helper.__name__ = _Helper.__qualname__ = "HelperDispatcher"  # pickled by this name
+        HelperDispatcher = _Helper
+    return HelperDispatcher
+
+
+HelperDispatcher: type | None = None  # built by _helper_dispatcher once numba is loaded
 
 
 def njit(*args: Any, inner: bool = False, **options: Any) -> Any:

@@ -34,13 +34,12 @@ REL_TOL = 1e-10  # stop when a step lowers ‖e‖² by less than this fraction
 def _cost(frames, jtypes, q, target, euler0, use_euler, s, T, e, ang):
     """Fill e (6) with the weighted residual at q (s = √μ); return ‖e‖²."""
     fk34(frames, jtypes, q, T)
+    # the rotation residual unless Euler: one call, as a literal flag would compile it twice
+    _residual(T, target, not use_euler, e)
     if use_euler:
-        _residual(T, target, False, e)
         euler_eq26(T, ang)
         for k in range(3):
             e[3 + k] = euler0[k] - ang[k]
-    else:
-        _residual(T, target, True, e)
     cost = 0.0
     for k in range(6):
         if k >= 3:

@@ -103,7 +103,7 @@ def moeosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params
     pF = np.full((N, M), np.inf)
     AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     w_scale = np.zeros(N)
     S = np.empty(N)
     nfev = 0

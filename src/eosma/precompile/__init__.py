@@ -120,9 +120,8 @@ def compile_helpers(method: str) -> int:
 def record(method: str) -> list[Entry]:
     """The helpers that a first solve with ``method`` compiles, in this process (run it in a
     fresh one with an empty cache): a position and a pose solve of the paper's arm, or a
-    Pareto front for a multi-objective algorithm. Left out: helpers given the problem record
-    (a tuple), whose types depend on the problem, and those given a literal (numba compiles a
-    specialization per constant, and its type has no repr to read back)."""
+    Pareto front for a multi-objective algorithm. Helpers given the problem record (a tuple)
+    are left out: their types depend on the problem."""
     from numba.core import types
 
     from eosma import _jit
@@ -147,7 +146,7 @@ def record(method: str) -> list[Entry]:
         if not kernel.inner or kernel.dispatcher is None:
             continue
         for sig in kernel.dispatcher.signatures:
-            if not any(isinstance(t, types.BaseTuple | types.Literal) for t in sig):
+            if not any(isinstance(t, types.BaseTuple) for t in sig):
                 found.append((kernel.py_func.__module__, kernel.py_func.__qualname__,
                               tuple(repr(t) for t in sig)))
     return found

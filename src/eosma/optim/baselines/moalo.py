@@ -159,7 +159,7 @@ def moalo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     RA = np.empty(D)
     RE = np.empty(D)
     net, lo, hi = walk_tables()
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     nfev = 0
     nit = 0
     for t in range(1, max_iter + 1):

@@ -140,7 +140,7 @@ def moda_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     vmax = np.empty(D)
     for j in range(D):
         vmax[j] = (ub[j] - lb[j]) / 10.0
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     nfev = 0
     nit = 0
     for t in range(1, max_iter + 1):

@@ -84,7 +84,7 @@ def mompa_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     perm2 = np.empty(N, dtype=np.int64)
     AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     sigma = mantegna_sigma(1.5)
     nfev = 0
     nit = 0

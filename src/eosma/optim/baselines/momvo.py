@@ -122,7 +122,7 @@ def momvo_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     prefix_max = np.empty(N)
     AX, AF = archive_buffers(capacity, N, D, M)
     ranks = np.zeros(capacity + N, dtype=np.int64)
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     nfev = 0
     nit = 0
     for t in range(1, max_iter + 1):

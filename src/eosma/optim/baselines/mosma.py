@@ -249,7 +249,7 @@ def mosma_kernel(problem, lb, ub, X, max_iter, max_nfev, capacity, rng, params):
     F = np.empty((N, M))
     W = np.ones((N, D))
     AX, AF = archive_buffers(capacity, N, D, M)
-    count = 0
+    count = np.int64(0)  # not a literal 0: numba would compile the archive update for it too
     nfev = 0
     nit = 0
     for t in range(1, max_iter + 1):
