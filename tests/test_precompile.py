@@ -12,7 +12,8 @@ from numba.core import types
 import eosma
 from eosma import precompile
 from eosma._cache import cache_folder
-from eosma._jit import Kernel
+from eosma._jit import is_kernel
+from eosma.ik.pareto import HYBRID
 from eosma.optim import algorithm_names
 from tests.support.helpers import COMPILE_NAMES, run_fresh
 
@@ -26,22 +27,21 @@ FIRST_SOLVE = (
     "print(json.dumps([names, res.q.tobytes().hex(), float(res.fitness).hex()]))\n")
 
 
-def test_every_entry_names_an_inner_helper_and_numba_types():
+def test_every_entry_names_an_eosma_kernel_and_numba_types():
     table = precompile.helper_signatures()
-    assert set(table) == set(algorithm_names(builtin=True)), \
+    assert set(table) == {*algorithm_names(builtin=True), HYBRID}, \
         "run python -m eosma.precompile --record after adding or renaming an algorithm"
     for entries in table.values():
-        assert entries
+        assert entries and len(set(entries)) == len(entries)
         for module, name, signature in entries:
-            kernel = getattr(__import__(module, fromlist=[name]), name)
-            assert isinstance(kernel, Kernel) and kernel.inner, (module, name)
+            assert is_kernel(getattr(__import__(module, fromlist=[name]), name)), (module, name)
             parsed = precompile.parse_types(signature)
             assert all(isinstance(t, types.Type) for t in parsed)
             assert not any(isinstance(t, types.BaseTuple) for t in parsed)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["EOSMA", "MOEOSMA"])  # eosma demo's, eosma pareto's
+@pytest.mark.parametrize("name", ["EOSMA", HYBRID])  # eosma demo's, eosma pareto's
 def test_the_recorded_types_are_those_a_first_solve_compiles(name, tmp_path):
     """Fails when a kernel change leaves the table stale: run python -m eosma.precompile
     --record."""
@@ -64,8 +64,7 @@ def test_a_precompiled_cache_spares_the_first_solve_its_helpers_with_the_same_bi
     assert process.wait(timeout=300) == 0
     assert precompile.start("EOSMA") is None  # everything cached: nothing to start
     names, q, fun = json.loads(run_fresh(["-c", FIRST_SOLVE], shared))
-    helpers = {name for _, name, _ in precompile.helper_signatures()["EOSMA"]}
-    assert "eosma_kernel" in names and not helpers & set(names)
+    assert set(names) == {"eosma_kernel", "evaluate"}  # the two typed by the problem record
     assert [q, fun] == json.loads(run_fresh(["-c", FIRST_SOLVE], alone))[1:]
 
 
@@ -93,7 +92,7 @@ class _SolveCalledError(Exception):
     (["solve", "--robot", "panda", "--method", "sma", "--target", "0.4", "0.1", "0.5"], "sma"),
     (["solve", "--robot", "panda", "--target", "0.4", "0.1", "0.5"], "EOSMA-LM"),
     (["pareto", "--robot", "paper7dof", "--target", "0.5", "-0.25", "0.75", "0", "0", "0"],
-     "MOEOSMA"),
+     "MOEOSMA-LM"),
     (["pareto", "--robot", "paper7dof", "--algorithm", "mopso", "--target", "0.5", "-0.25",
       "0.75", "0", "0", "0"], "mopso"),
 ])

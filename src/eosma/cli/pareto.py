@@ -35,14 +35,14 @@ def _plot_front(res, path: str) -> None:
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
-    from eosma.ik.pareto import HYBRID, HYBRID_BASE, pareto_ik
+    from eosma.ik.pareto import HYBRID, pareto_ik
     from eosma.optim import get_algorithm
     from eosma.precompile import start as start_precompile
 
     if args.plot is not None:
         require("matplotlib", "pareto --plot")
         check_out_file(args.plot, "--plot", FIGURE_TYPES)
-    start_precompile(HYBRID_BASE if args.algorithm.upper() == HYBRID else args.algorithm)
+    start_precompile(args.algorithm)  # the algorithm's helpers on a second core
     chain = chain_of(args)
     target = parse_target(args, chain)
     if target.ndim == 1 and target.shape[0] != 6:

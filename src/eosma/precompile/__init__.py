@@ -1,22 +1,25 @@
-"""Compile an optimizer's helpers in a second process while this one compiles the rest (issue 11:
+"""Compile a first run's functions in a second process while this one compiles too (issue 11:
 a first run in seconds).
 
-A first solve with one of the registry's algorithms compiles its kernel, and before that each
-helper the kernel calls (bound repair, greedy selection, the generator, …) and the objective
-with its forward kinematics. numba compiles one function at a time, so one core does all of it
-while a second one idles. The helpers do not depend on the problem: their argument types are
-arrays and scalars that the kernel's code fixes, listed per algorithm in
-``eosma/precompile/signatures.json`` (written by ``python -m eosma.precompile --record``; a
-test fails when it is stale). :func:`start` launches ``python -m eosma.precompile NAME``, which
-compiles them into eosma's disk cache (:mod:`eosma._cache`) while this process compiles the
-objective. numba looks in the cache before it compiles a function, so this process loads each
-helper that the other one has finished and compiles the rest itself (a race costs only the
-saving). The machine code is that of a one-process compile: numba links a cached helper's
-bitcode into its caller as it links a fresh one.
+A first solve with one of the registry's algorithms compiles its kernel and, before that, each
+function the kernel calls: the helpers (bound repair, greedy selection, the generator, …),
+the forward kinematics and orientation kernels, and for MOEOSMA-LM the front polish after the
+search. numba compiles one function at a time, so one core does all of it while a second one
+idles. Only the kernel and the objective dispatch take the problem record; every other
+function's argument types are arrays and scalars that the code fixes. They are listed per
+algorithm, in the order a first solve compiles them, in ``eosma/precompile/signatures.json``
+(written by ``python -m eosma.precompile --record``; a test fails when it is stale).
+
+:func:`start` launches ``python -m eosma.precompile NAME``, which compiles them into eosma's
+disk cache (:mod:`eosma._cache`) from the last to the first, while this process compiles from
+the first. numba looks in the cache before it compiles a function, so each process loads what
+the other one has finished, and they meet in the middle (a race costs only the saving). The
+machine code is that of a one-process compile: numba loads a cached function with its bitcode,
+which it links into a caller as it links a fresh one.
 
 The command line starts it (``eosma demo``, ``solve --method NAME``, ``pareto``) where some
-helper is not in the cache yet and two or more cores are free to this process;
-``EOSMA_PRECOMPILE=0`` turns it off. A running helper process is stopped when this one exits.
+listed function is not in the cache yet and two or more cores are free to this process;
+``EOSMA_PRECOMPILE=0`` turns it off. A running second process is stopped when this one exits.
 """
 
 from __future__ import annotations
@@ -36,7 +39,8 @@ SIGNATURES = Path(__file__).with_name("signatures.json")
 
 
 def helper_signatures() -> dict[str, list[Entry]]:
-    """The recorded table (``signatures.json`` beside this module): algorithm → its helpers."""
+    """The recorded table (``signatures.json`` beside this module): algorithm → the functions a
+    first solve compiles, in that order."""
     table = json.loads(SIGNATURES.read_text(encoding="utf-8"))
     return {name: [(m, k, tuple(sig)) for m, k, sig in entries]
             for name, entries in table.items()}
@@ -61,8 +65,8 @@ def _cores() -> int:
 
 
 def start(method: str) -> subprocess.Popen | None:
-    """Compile ``method``'s helpers in a background process where that pays (see the module
-    text); returns the process, or None where nothing was started."""
+    """Compile ``method``'s listed functions in a background process where that pays (see the
+    module text); returns the process, or None where nothing was started."""
     if os.environ.get("EOSMA_PRECOMPILE", "") == "0" or _cores() < 2:
         return None
     try:
@@ -100,15 +104,17 @@ def parse_types(signature: tuple[str, ...]) -> tuple:
 
 
 def compile_helpers(method: str) -> int:
-    """Compile ``method``'s listed helpers for their listed argument types (numba saves each to
-    its disk cache); returns how many compiled. A helper whose types no longer type-check is
-    skipped: the solve compiles it as usual."""
-    from eosma._jit import load_numba
+    """Compile ``method``'s listed functions for their listed argument types (numba saves each
+    to its disk cache), from the last to the first: the solve compiles them in the listed
+    order, so the two processes meet in the middle. Returns how many compiled. One whose types
+    no longer type-check is skipped: the solve compiles it as usual."""
+    from eosma._jit import Kernel, load_numba
 
     load_numba()
     done = 0
-    for module, kernel, signature in _entries(method) or []:
-        dispatcher = getattr(importlib.import_module(module), kernel).dispatcher
+    for module, name, signature in reversed(_entries(method) or []):
+        function = getattr(importlib.import_module(module), name)
+        dispatcher = function.dispatcher if isinstance(function, Kernel) else function
         try:
             dispatcher.compile(parse_types(signature))
         except Exception:  # a stale entry, see above
@@ -118,38 +124,55 @@ def compile_helpers(method: str) -> int:
 
 
 def record(method: str) -> list[Entry]:
-    """The helpers that a first solve with ``method`` compiles, in this process (run it in a
-    fresh one with an empty cache): a position and a pose solve of the paper's arm, or a
-    Pareto front for a multi-objective algorithm. Helpers given the problem record (a tuple)
-    are left out: their types depend on the problem."""
-    from numba.core import types
+    """The eosma functions that a first solve with ``method`` compiles, with their argument
+    types, in the order it compiles them (run it in a fresh process with an empty cache): a
+    position and a pose solve of the paper's arm, or a Pareto front for a multi-objective
+    algorithm (with the front polish for MOEOSMA-LM). Left out: functions given the problem
+    record (a tuple), whose types depend on the problem, and types that do not read back from
+    their repr (a default argument's)."""
+    from numba.core import event, types
 
-    from eosma import _jit
     from eosma._tiers import compiled_only
     from eosma.ik import solve_ik
-    from eosma.ik.pareto import pareto_ik
+    from eosma.ik.pareto import HYBRID, pareto_ik
     from eosma.optim import get_algorithm
 
-    spec = get_algorithm(method)
-    pop = max(spec.min_pop_size, 10)
+    compiled: list[tuple[Any, tuple]] = []
+
+    class Listener(event.Listener):
+        def on_start(self, ev: event.Event) -> None:
+            compiled.append((ev.data["dispatcher"].py_func, tuple(ev.data["args"])))
+
+        def on_end(self, ev: event.Event) -> None:
+            pass
+
     pose = [0.5, -0.25, 0.75, 0.0, 0.0, 0.0]
-    with compiled_only():
-        if spec.multiobjective:
-            pareto_ik("paper7dof", pose, method=spec.name, seed=0, pop_size=pop, max_iter=2)
+    with compiled_only(), event.install_listener("numba:compile", Listener()):
+        if method == HYBRID:
+            pareto_ik("paper7dof", pose, seed=0, pop_size=10, max_iter=2)
+        elif (spec := get_algorithm(method)).multiobjective:
+            pareto_ik("paper7dof", pose, method=spec.name, seed=0,
+                      pop_size=max(spec.min_pop_size, 10), max_iter=2)
         else:
             for target, metric in (([0.5, -0.75, 0.75], "geodesic"), (pose, "euler"),
                                    (pose, "geodesic")):
                 solve_ik("paper7dof", target, method=spec.name, metric=metric, seed=0,
-                         pop_size=pop, max_iter=2, max_failures=1)
+                         pop_size=max(spec.min_pop_size, 10), max_iter=2, max_failures=1)
     found: list[Entry] = []
-    for kernel in _jit._kernels:
-        if not kernel.inner or kernel.dispatcher is None:
-            continue
-        for sig in kernel.dispatcher.signatures:
-            if not any(isinstance(t, types.BaseTuple) for t in sig):
-                found.append((kernel.py_func.__module__, kernel.py_func.__qualname__,
-                              tuple(repr(t) for t in sig)))
+    for func, sig in compiled:
+        entry = (func.__module__, func.__qualname__, tuple(repr(t) for t in sig))
+        if (func.__module__.startswith("eosma.") and entry not in found
+                and not any(isinstance(t, types.BaseTuple) for t in sig)
+                and _reads_back(entry[2], sig)):
+            found.append(entry)
     return found
+
+
+def _reads_back(signature: tuple[str, ...], types_: tuple) -> bool:
+    try:
+        return parse_types(signature) == types_
+    except Exception:  # e.g. omitted(default=0.0)
+        return False
 
 
 def record_all(names: list[str]) -> dict[str, list[Entry]]:
@@ -166,7 +189,7 @@ def record_all(names: list[str]) -> dict[str, list[Entry]]:
 
 
 def write_signatures(table: dict[str, list[Entry]], path: Path = SIGNATURES) -> None:
-    """Write the table as :func:`helper_signatures` reads it, one helper per line."""
+    """Write the table as :func:`helper_signatures` reads it, one function per line."""
     blocks = []
     for name, entries in table.items():
         rows = ",\n".join(f"  {json.dumps([m, k, list(sig)])}" for m, k, sig in entries)
@@ -175,16 +198,17 @@ def write_signatures(table: dict[str, list[Entry]], path: Path = SIGNATURES) -> 
 
 
 def main(argv: list[str] | None = None) -> Any:
-    """``python -m eosma.precompile NAME`` (compile NAME's helpers), ``--record-one NAME FILE``
+    """``python -m eosma.precompile NAME`` (compile NAME's functions), ``--record-one NAME FILE``
     (write what a first solve with NAME compiles to FILE, as JSON) or ``--record`` (rewrite
-    ``signatures.json`` for every built-in algorithm)."""
+    ``signatures.json`` for every built-in algorithm and MOEOSMA-LM)."""
     import gc
 
     args = sys.argv[1:] if argv is None else argv
     if args == ["--record"]:
+        from eosma.ik.pareto import HYBRID
         from eosma.optim import algorithm_names
 
-        write_signatures(record_all(algorithm_names(builtin=True)))
+        write_signatures(record_all([*algorithm_names(builtin=True), HYBRID]))
         return 0
     if len(args) == 3 and args[0] == "--record-one":
         Path(args[2]).write_text(json.dumps(record(args[1])), encoding="utf-8")
