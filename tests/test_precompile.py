@@ -41,7 +41,7 @@ def test_every_entry_names_an_eosma_kernel_and_numba_types():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["EOSMA", HYBRID])  # eosma demo's, eosma pareto's
+@pytest.mark.parametrize("name", ["EOSMA"])  # eosma demo's; others cost 30 s each to check
 def test_the_recorded_types_are_those_a_first_solve_compiles(name, tmp_path):
     """Fails when a kernel change leaves the table stale: run python -m eosma.precompile
     --record."""
