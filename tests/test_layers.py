@@ -25,8 +25,9 @@ ALLOWED = {
     "warmup": {"kinematics", "objectives", "optim", "ik"},
     "precompile": {"kinematics", "objectives", "optim", "ik", "root"},  # root: CACHE_FOLDER
     "cli": {"kinematics", "objectives", "optim", "ik", "trajectory", "bench", "warmup",
-            "precompile", "root"},
-    "root": {"kinematics", "objectives", "optim", "ik"},
+            "precompile", "goals", "root"},
+    "goals": {"objectives"},  # eosma.goals: the goal kinds, for users
+    "root": {"kinematics", "objectives", "optim", "ik", "goals"},
 }
 
 

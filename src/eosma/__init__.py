@@ -29,15 +29,19 @@ from eosma.optim import (  # noqa: E402
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
            "Pose", "Problem", "algorithm_names", "get_robot", "minimize", "minimize_multi",
-           "pareto_ik", "register_algorithm", "robot_names", "solve_ik", "solve_ik_batch",
+           "goals", "pareto_ik", "register_algorithm", "robot_names", "solve_ik", "solve_ik_batch",
            "solve_path", "straight_line"]
 
 
 def __getattr__(name: str):
-    """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, so that
-    ``import eosma`` stays light."""
+    """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, and
+    ``eosma.goals`` its kinds, so that ``import eosma`` stays light."""
     if name == "pareto_ik":
         from eosma.ik.pareto import pareto_ik
 
         return pareto_ik
+    if name == "goals":
+        import importlib
+
+        return importlib.import_module("eosma.goals")
     raise AttributeError(f"module 'eosma' has no attribute {name!r}")

@@ -309,8 +309,18 @@ def _success(stats: np.ndarray, tol: float, use_rot: bool) -> np.ndarray:
 
 def solve(chain: Chain, target, *, mode: str | None = None, seed=None,
           max_failures: int | None = None, tol: float | None = None, x0=None, q_ref=None,
-          null_gain: float = NULL_GAIN, metric: str | None = None) -> IKResult:
-    """EOSMA-LM on one target (see the module text); ``time_s`` is filled by the caller."""
+          null_gain: float = NULL_GAIN, metric: str | None = None, goals=None,
+          exact_solutions: int | None = None) -> IKResult:
+    """EOSMA-LM on one target (see the module text), or on ``goals`` with the target's
+    constraint (:mod:`eosma.ik.goal_solve`); ``time_s`` is filled by the caller."""
+    if goals is not None or target is None:
+        from eosma.ik import goal_solve  # compiled code only goals need: loaded with them
+
+        tol, _, _ = _check(tol, None, null_gain)
+        return goal_solve.solve(chain, target, goals, mode=mode, seed=seed, tol=tol, x0=x0,
+                                q_ref=q_ref, named=_named(chain), root_words=root_words,
+                                joint_rows=joint_rows, starts=max_failures,
+                                exact=exact_solutions)
     return _solve(chain, target, mode=mode, seed=seed, max_failures=max_failures, tol=tol,
                   x0=x0, q_ref=q_ref, null_gain=null_gain, metric=metric, global_phase=True)
 

@@ -1,62 +1,19 @@
-"""The local phase of EOSMA-LM, compiled: the pose residual (position and rotation vector),
-projected damped least squares to a target (:func:`converge`), and the null-space walk that
-keeps a solution while moving it towards a reference configuration (:func:`closest`)."""
+"""The local phase of EOSMA-LM, compiled: projected damped least squares to a target
+(:func:`converge`) on the pose residual (:func:`eosma.objectives.goals.pose.residual`:
+position and rotation vector), and the null-space walk that keeps a solution while moving it
+towards a reference configuration (:func:`closest`)."""
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
 from eosma._jit import njit
 from eosma._loops import copy_mat, copy_vec, distance
 from eosma.kinematics._kernels import fk_jacobian
+from eosma.objectives.goals.pose import residual
 
 _LAMBDA0 = 1e-2  # initial damping
 _LAMBDA_MAX = 1e6  # damping at which a run counts as stalled
-
-
-@njit(cache=True, error_model="numpy")
-def residual(T, target, use_rot, e):
-    """Fill e with (p_target − p, ω), ω the rotation vector of R_target·Rᵀ (or the position
-    part alone); return (‖Δp‖, rotation angle)."""
-    e[0] = target[0, 3] - T[0, 3]
-    e[1] = target[1, 3] - T[1, 3]
-    e[2] = target[2, 3] - T[2, 3]
-    pos = np.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-    if not use_rot:
-        return pos, 0.0
-    r00 = target[0, 0] * T[0, 0] + target[0, 1] * T[0, 1] + target[0, 2] * T[0, 2]
-    r11 = target[1, 0] * T[1, 0] + target[1, 1] * T[1, 1] + target[1, 2] * T[1, 2]
-    r22 = target[2, 0] * T[2, 0] + target[2, 1] * T[2, 1] + target[2, 2] * T[2, 2]
-    r01 = target[0, 0] * T[1, 0] + target[0, 1] * T[1, 1] + target[0, 2] * T[1, 2]
-    r10 = target[1, 0] * T[0, 0] + target[1, 1] * T[0, 1] + target[1, 2] * T[0, 2]
-    r02 = target[0, 0] * T[2, 0] + target[0, 1] * T[2, 1] + target[0, 2] * T[2, 2]
-    r20 = target[2, 0] * T[0, 0] + target[2, 1] * T[0, 1] + target[2, 2] * T[0, 2]
-    r12 = target[1, 0] * T[2, 0] + target[1, 1] * T[2, 1] + target[1, 2] * T[2, 2]
-    r21 = target[2, 0] * T[1, 0] + target[2, 1] * T[1, 1] + target[2, 2] * T[1, 2]
-    vx = 0.5 * (r21 - r12)
-    vy = 0.5 * (r02 - r20)
-    vz = 0.5 * (r10 - r01)
-    s = np.sqrt(vx * vx + vy * vy + vz * vz)
-    c = 0.5 * (r00 + r11 + r22 - 1.0)
-    angle = math.atan2(s, c)
-    if s > 1e-12:
-        k = angle / s
-        e[3], e[4], e[5] = k * vx, k * vy, k * vz
-    elif c > 0:  # tiny angle: the rotation vector is v itself
-        e[3], e[4], e[5] = vx, vy, vz
-    else:  # angle ≈ π: the axis from the largest diagonal entry of (R_err + I) / 2
-        d0, d1, d2 = r00 + 1.0, r11 + 1.0, r22 + 1.0
-        if d0 >= d1 and d0 >= d2:
-            ax, ay, az = d0, 0.5 * (r10 + r01), 0.5 * (r20 + r02)
-        elif d1 >= d2:
-            ax, ay, az = 0.5 * (r01 + r10), d1, 0.5 * (r21 + r12)
-        else:
-            ax, ay, az = 0.5 * (r02 + r20), 0.5 * (r12 + r21), d2
-        norm = np.sqrt(ax * ax + ay * ay + az * az)
-        e[3], e[4], e[5] = angle * ax / norm, angle * ay / norm, angle * az / norm
-    return pos, angle
 
 
 @njit(cache=True, error_model="numpy")

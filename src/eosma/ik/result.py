@@ -47,6 +47,8 @@ class IKResult:
     # The target rotation the answer reached: of an Eq. 26 triple's four, the nearest
     reached_rotation: np.ndarray | None = field(default=None, repr=False)
     compiled: bool = True
+    # with goals: each goal's value at the answer (eosma.ik.goal_solve.GoalValue), in order
+    goals: list[Any] | None = field(default=None, repr=False)
 
     def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
         """JSON-ready fields (``q`` in ``angle_unit``; errors always in m and rad)."""
@@ -63,6 +65,7 @@ class IKResult:
             "found_from": self.found_from, "compiled": self.compiled,
             "reached_rotation": (None if self.reached_rotation is None
                                  else self.reached_rotation.tolist()),
+            **({} if self.goals is None else {"goals": [g.as_dict() for g in self.goals]}),
         }
 
 

@@ -13,8 +13,9 @@ from eosma.kinematics import Chain, get_robot
 __all__ = ["IKResult", "solve_ik", "solve_ik_batch", "solve_path"]
 
 
-def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -> IKResult:
-    """Joint angles that put ``robot``'s end effector at ``target``.
+def solve_ik(robot: str | Chain, target=None, *, method: str = DEFAULT,
+             **keywords) -> IKResult:
+    """Joint angles that put ``robot``'s end effector at ``target``, or that meet ``goals``.
 
     ``target``: 3 numbers (position, m), 6 numbers (position + Eq. 26 angles, rad) or a 4×4
     matrix; ``mode`` defaults to ``"position"`` for 3 numbers and ``"pose"`` otherwise.
@@ -27,7 +28,13 @@ def solve_ik(robot: str | Chain, target, *, method: str = DEFAULT, **keywords) -
     space towards ``q_ref``: the closest solution the local search reaches (``q_ref`` itself
     when it already reaches the pose). Keywords: ``mode``, ``seed``,
     ``max_failures`` (fallback starts, 78), ``tol``, ``x0``, ``q_ref``, ``null_gain``,
-    ``metric`` (geodesic only).
+    ``metric`` (geodesic only), ``goals``, ``exact_solutions``.
+
+    ``goals`` (:mod:`eosma.goals`; the target, if any, is a Pose or Position constraint
+    ahead of them, ``q_ref`` a Displacement cost): the constraints hold to ``tol`` or the
+    solve fails, and the costs are minimised over ``exact_solutions`` (16) exact solutions,
+    each walked down its cost in the constraints' null space (:mod:`eosma.ik.goal_solve`);
+    ``res.goals`` gives each goal's value at the answer.
 
     Any other name runs that algorithm by the paper's rule (:mod:`eosma.ik.paper_rule`):
     Table 3's settings for the mode, restarts until the fitness is below

@@ -1,0 +1,158 @@
+"""EOSMA-LM on goals (:mod:`eosma.goals`): ``solve_ik(robot, target, goals=[...])``.
+
+A target given as today becomes a :class:`~eosma.goals.Pose` or
+:class:`~eosma.goals.Position` constraint ahead of the goals, and a ``q_ref`` a
+:class:`~eosma.goals.Displacement` cost (the closest solution). Compiled in
+:mod:`eosma.ik.goal_solver`: projected LM on the stacked constraint rows from ``x0`` (or
+``q_ref``), the named configurations and uniform random starts; without costs the first exact
+start ends the search, with costs each exact solution walks down the costs in the
+constraints' null space and the least costly of :data:`EXACT_SOLUTIONS` is returned.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from eosma.checks import Param
+from eosma.ik import goal_solver as gs
+from eosma.ik._solver import FROM_NAMED, FROM_RANDOM, FROM_X0, NFEV, STATUS, WITHIN
+from eosma.ik.result import IKResult
+from eosma.ik.target import as_target
+from eosma.kinematics import Chain
+from eosma.kinematics._kernels import fk_jacobian
+from eosma.objectives import goals as kinds
+from eosma.objectives.goals.table import goal_values
+
+NAME = "EOSMA-LM"
+STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
+EXACT_SOLUTIONS = 16  # with costs: exact solutions walked down, the best kept
+LM_STEPS = 30
+DESCENT_STEPS = 100
+_FROM = {FROM_X0: "x0", FROM_NAMED: "named", FROM_RANDOM: "random"}
+_STARTS = Param(STARTS, 1, 10**6, integer=True)
+_EXACT = Param(EXACT_SOLUTIONS, 1, 10**6, integer=True)
+
+
+@dataclass(frozen=True)
+class GoalValue:
+    """One goal at the answer: a constraint's error (m or rad; a Pose's larger of its two,
+    both in ``errors``) and whether it holds to ``tol``, or a cost's value (in its own
+    sense: ``goal.sense``) with ``holds`` None."""
+
+    goal: kinds.Goal
+    value: float
+    holds: bool | None
+    errors: tuple[float, ...]
+
+    def as_dict(self) -> dict:
+        return {"goal": self.goal.label, "role": "cost" if self.goal.is_cost else "constraint",
+                "value": self.value, "holds": self.holds, "errors": list(self.errors),
+                "unit": self.goal.unit, "sense": self.goal.sense or None}
+
+
+def target_goal(target, mode: str | None) -> kinds.Goal:
+    """The constraint a target given as today stands for: Pose, or Position."""
+    tgt = as_target(target)
+    if not tgt.has_orientation or mode == "position":
+        return kinds.Position(tgt.position)
+    if tgt.rotations is not None and tgt.rotations.shape[0] > 1:
+        raise ValueError("a 6-number paper pose names four rotations; with goals give the one "
+                         "you mean as a 4×4 matrix or an eosma.Pose")
+    return kinds.Pose(tgt.matrix)
+
+
+def goal_list(chain: Chain, target, goals, mode: str | None, q_ref) -> tuple[kinds.Goal, ...]:
+    """The goals a call stands for: the target's constraint, the goals, q_ref's cost."""
+    listed = kinds.check_goals(() if goals is None else goals)
+    if target is not None:
+        listed = (target_goal(target, mode), *listed)
+    if q_ref is not None:
+        listed = (*listed, kinds.Displacement(chain.check_q(q_ref, name="q_ref", ndim=1)))
+    if not any(not g.is_cost for g in listed):
+        raise ValueError("goals need a constraint to reach: give a target or a goal such as "
+                         "goals.Position, goals.Pose or goals.Axis")
+    return listed
+
+
+@lru_cache(maxsize=64)
+def _budget(starts: int, exact: int) -> np.ndarray:
+    budget = np.zeros(gs.N_BUDGET, dtype=np.int64)
+    budget[gs.B_STARTS], budget[gs.B_EXACT] = starts, exact
+    budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, DESCENT_STEPS
+    budget.setflags(write=False)
+    return budget
+
+
+def report(chain: Chain, goals: tuple[kinds.Goal, ...], table: np.ndarray, q: np.ndarray,
+           tol: float) -> list[GoalValue]:
+    """Each goal's value at q."""
+    T, J = np.empty((3, 4)), np.empty((6, chain.dof))
+    fk_jacobian(chain.frames, chain.joint_types, q, T, J)
+    out = np.zeros((len(goals), 2))
+    goal_values(table, q, T, J, chain.lower, chain.upper, kinds.row_count(goals), out)
+    values = []
+    for g, (a, b) in zip(goals, out, strict=True):
+        if g.is_cost:
+            values.append(GoalValue(g, float(a), None, (float(a),)))
+        else:
+            errors = (float(a), float(b)) if g.kind == kinds.Pose.kind else (float(a),)
+            worst = max(errors) if all(np.isfinite(errors)) else np.inf
+            values.append(GoalValue(g, worst, bool(worst <= tol), errors))
+    return values
+
+
+def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, named,
+          root_words, joint_rows, starts: int | None = None,
+          exact: int | None = None) -> IKResult:
+    """EOSMA-LM on ``goals`` (and the target's constraint); ``time_s`` is set by the
+    caller."""
+    listed = goal_list(chain, target, goals, mode, q_ref)
+    starts = STARTS if starts is None else int(_STARTS.check(starts, "max_failures"))
+    exact = EXACT_SOLUTIONS if exact is None else int(_EXACT.check(exact, "exact_solutions"))
+    table = kinds.goal_table(listed, chain.lower, chain.upper)
+    m = kinds.row_count(listed)
+    has_costs = any(g.is_cost for g in listed)
+    start = joint_rows(chain, x0 if x0 is not None else q_ref, "x0")
+    root, seed_value = root_words(seed)
+    q, stats = np.empty(chain.dof), np.zeros(gs.N_STATS)
+    errors = np.zeros((len(listed), 2))
+    t0 = time.perf_counter()
+    gs.solve_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, m,
+                   has_costs, tol, start[0] if start.shape[0] else start.ravel(), named,
+                   root, 0, _budget(starts, exact), q, stats, errors)
+    kernel_time = time.perf_counter() - t0
+    values = report(chain, listed, table, q, tol)
+    within = bool(stats[WITHIN])
+    success = within and all(v.holds for v in values if v.holds is not None)
+    attempts = int(stats[gs.ATTEMPTS])
+    found = int(stats[gs.EXACT])
+    if success:
+        reason = f"every constraint within {tol:g} (from {_FROM[int(stats[STATUS])]})"
+        if has_costs:
+            reason += f"; the least cost of {found} exact solution{'s' * (found != 1)}"
+    else:
+        worst = max((v for v in values if v.holds is False), key=lambda v: v.value)
+        reason = (f"{worst.goal.label} error {worst.value:.3g} not within {tol:g} after "
+                  f"{attempts} attempts")
+    pose_errors = [v.errors for v in values
+                   if v.goal.kind in (kinds.Pose.kind, kinds.Position.kind)]
+    rotation = [v.errors[-1] for v in values
+                if v.goal.kind in (kinds.Pose.kind, kinds.Orientation.kind, kinds.Axis.kind,
+                                   kinds.LookAt.kind)]
+    return IKResult(
+        q=q, success=success, reason=reason,
+        position_error=max((e[0] for e in pose_errors), default=float("nan")),
+        orientation_error=None, rotation_error=max(rotation) if rotation else None,
+        fitness=float(stats[gs.COST]), nfev=int(stats[NFEV]), nit=int(stats[NFEV]),
+        restarts=max(attempts - 1, 0), time_s=kernel_time, method=NAME, mode="goals",
+        seed=seed_value, within_limits=within, history=np.zeros(0),
+        kernel_time_s=kernel_time, compiled=True,
+        settings={"method": NAME, "mode": "goals", "tol": tol, "max_failures": starts,
+                  "exact_solutions": exact, "lm_steps": LM_STEPS,
+                  "descent_steps": DESCENT_STEPS,
+                  "goals": [g.label for g in listed]},
+        found_from=_FROM.get(int(stats[STATUS]), ""), goals=values)

@@ -1,0 +1,85 @@
+"""``Orientation(R, cone=0.0)``: the tool's rotation at R, or within ``cone`` rad of it.
+
+Rows: with no cone, the rotation vector ω of R·R_toolᵀ (3 rows, Jacobian J_ω), as
+:func:`~eosma.objectives.goals.pose.residual` gives it; with a cone, one row, the excess
+θ − cone of the angle θ = ‖ω‖ (0 inside), its Jacobian row ûᵀ·J_ω (û = ω/θ: turning the tool
+about û shrinks θ at unit rate). Error: the angle beyond the cone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from eosma._jit import njit
+from eosma.checks import real_array
+from eosma.objectives.goals.base import Goal, cone
+from eosma.objectives.goals.layout import FLAG, ORIENTATION, P0
+from eosma.objectives.goals.pose import residual
+
+
+def rotation3(R, what: str) -> np.ndarray:
+    """A 3×3 rotation matrix (or a SciPy ``Rotation``)."""
+    if hasattr(R, "as_matrix"):
+        R = R.as_matrix()
+    R = real_array(R, what)
+    if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-5) \
+            or np.linalg.det(R) <= 0:
+        raise ValueError(f"{what} must be a 3×3 rotation matrix")
+    return R
+
+
+@dataclass(frozen=True)
+class Orientation(Goal):
+    """The tool's rotation at ``R`` (3×3 or SciPy ``Rotation``), within ``cone`` rad."""
+
+    R: Any
+    cone: float = 0.0
+    weight: float = 1.0
+    kind = ORIENTATION
+    unit = "rad"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "R", rotation3(self.R, "Orientation R"))
+        object.__setattr__(self, "cone", cone(self.cone))
+
+    def _fill(self, row, n, lower, upper) -> None:
+        row[FLAG] = self.cone
+        row[P0:P0 + 9] = np.asarray(self.R).ravel()
+
+
+@njit(cache=True, error_model="numpy", inner=True)
+def orientation_rows(g, T, J, e, Je, r):
+    """Rows r…r+2 of (e, Je) for an Orientation goal row g; returns (error, 0)."""
+    n = J.shape[1]
+    target = np.zeros((3, 4))
+    for i in range(3):
+        for c in range(3):
+            target[i, c] = g[P0 + 3 * i + c]
+        target[i, 3] = T[i, 3]
+    w = np.empty(6)
+    _, angle = residual(T, target, np.bool_(True), w)
+    half = g[FLAG]
+    if half == 0.0:
+        for k in range(3):
+            e[r + k] = w[3 + k]
+            for j in range(n):
+                Je[r + k, j] = J[3 + k, j]
+        return angle, 0.0
+    excess = max(angle - half, 0.0)
+    e[r] = excess
+    e[r + 1] = 0.0
+    e[r + 2] = 0.0
+    for j in range(n):
+        s = 0.0
+        if excess > 0.0:
+            for k in range(3):
+                s += w[3 + k] * J[3 + k, j]
+            s /= angle
+        Je[r, j] = s
+        Je[r + 1, j] = 0.0
+        Je[r + 2, j] = 0.0
+    return excess, 0.0

@@ -1,0 +1,110 @@
+"""The compiled goal dispatcher: one walk over a goal table (:mod:`.layout`) for every user of
+goals: the stacked constraint rows and their Jacobian (the local phase's least squares), the
+costs and their gradient (its null-space descent), each goal's value (the result), and one
+scalar fitness (the metaheuristics' objective: constraint errors and costs, each × its
+weight, in the spirit of Eq. 28)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from eosma._jit import njit
+from eosma.objectives.goals.axis import axis_rows
+from eosma.objectives.goals.layout import (
+    AXIS,
+    KIND,
+    LIMIT_MARGIN,
+    LOOK_AT,
+    MANIPULABILITY,
+    ORIENTATION,
+    POSE,
+    POSITION,
+    POSTURE,
+    WEIGHT,
+)
+from eosma.objectives.goals.limit_margin import limit_margin_cost
+from eosma.objectives.goals.look_at import look_at_rows
+from eosma.objectives.goals.manipulability import manipulability_cost
+from eosma.objectives.goals.orientation import orientation_rows
+from eosma.objectives.goals.pose import pose_rows
+from eosma.objectives.goals.position import position_rows
+from eosma.objectives.goals.posture import posture_cost
+
+
+@njit(cache=True, error_model="numpy")
+def constraint_rows(table, T, J, e, Je, errors):
+    """Stack every constraint's rows into e (m,) and Je (m, n) in table order, each goal's
+    (error, second error) into errors (G, 2); returns the largest error (inf if any is NaN):
+    every constraint holds when it is ≤ tol."""
+    r = 0
+    worst = 0.0
+    bad = False
+    for k in range(table.shape[0]):
+        g = table[k]
+        kind = int(g[KIND])
+        if kind == POSE:
+            a, b = pose_rows(g, T, J, e, Je, r)
+            r += 6
+        elif kind == POSITION:
+            a, b = position_rows(g, T, J, e, Je, r)
+            r += 3
+        elif kind == ORIENTATION:
+            a, b = orientation_rows(g, T, J, e, Je, r)
+            r += 3
+        elif kind == AXIS:
+            a, b = axis_rows(g, T, J, e, Je, r)
+            r += 3
+        elif kind == LOOK_AT:
+            a, b = look_at_rows(g, T, J, e, Je, r)
+            r += 3
+        else:
+            continue
+        errors[k, 0] = a
+        errors[k, 1] = b
+        if a != a or b != b:  # NaN counts as the worst
+            bad = True
+        worst = max(worst, a, b)
+    return np.inf if bad else worst
+
+
+@njit(cache=True, error_model="numpy")
+def cost_terms(table, q, T, J, lb, ub, grad, smooth):
+    """Σ weight × cost (a maximised value enters as its negative) into the return value and,
+    with ``smooth``, its gradient into grad (n,) (LimitMargin by its smooth stand-in then);
+    0 for a table without costs."""
+    for j in range(grad.shape[0]):
+        grad[j] = 0.0
+    total = 0.0
+    for k in range(table.shape[0]):
+        g = table[k]
+        kind = int(g[KIND])
+        if kind == POSTURE:
+            total += g[WEIGHT] * posture_cost(g, q, grad)
+        elif kind == LIMIT_MARGIN:
+            total += g[WEIGHT] * limit_margin_cost(g, q, lb, ub, grad, smooth)
+        elif kind == MANIPULABILITY:
+            total += g[WEIGHT] * manipulability_cost(g, J, grad, smooth)
+    return total
+
+
+@njit(cache=True, error_model="numpy")
+def goal_values(table, q, T, J, lb, ub, m, out):
+    """Each goal's value at q into out (G, 2): a constraint's errors (as
+    :func:`constraint_rows`), a cost's value in its own sense (a posture's distance², the
+    margin, the manipulability)."""
+    e = np.empty(max(m, 1))
+    Je = np.empty((max(m, 1), q.shape[0]))
+    grad = np.empty(q.shape[0])
+    for k in range(table.shape[0]):
+        out[k, 0] = 0.0
+        out[k, 1] = 0.0
+    constraint_rows(table, T, J, e, Je, out)
+    for k in range(table.shape[0]):
+        g = table[k]
+        kind = int(g[KIND])
+        if kind == POSTURE:
+            out[k, 0] = posture_cost(g, q, grad)
+        elif kind == LIMIT_MARGIN:
+            out[k, 0] = -limit_margin_cost(g, q, lb, ub, grad, False)
+        elif kind == MANIPULABILITY:
+            out[k, 0] = -manipulability_cost(g, J, grad, False)

@@ -1,0 +1,144 @@
+"""Each goal kind's compiled rows and costs against finite differences, on random joints of
+three arms: where a Jacobian or gradient is exact (positions, cone excesses, costs), to 1e-5
+relative; where it is the Gauss–Newton model of a rotation vector (no cone), its prediction
+of a small step near the goal."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from eosma import goals
+from eosma.kinematics import get_robot
+from eosma.kinematics._kernels import fk_jacobian
+from eosma.objectives.goals import goal_table, row_count
+from eosma.objectives.goals.limit_margin import BETA
+from eosma.objectives.goals.table import constraint_rows, cost_terms
+
+ARMS = ["panda", "iiwa14", "paper7dof"]
+
+
+def _rows(arm, table, m, q):
+    T, J = np.empty((3, 4)), np.empty((6, arm.dof))
+    fk_jacobian(arm.frames, arm.joint_types, q, T, J)
+    e, Je, errors = np.zeros(m), np.zeros((m, arm.dof)), np.zeros((table.shape[0], 2))
+    worst = constraint_rows(table, T, J, e, Je, errors)
+    return e, Je, worst
+
+
+def _cost(arm, table, q, smooth=True):
+    T, J = np.empty((3, 4)), np.empty((6, arm.dof))
+    fk_jacobian(arm.frames, arm.joint_types, q, T, J)
+    grad = np.zeros(arm.dof)
+    c = cost_terms(table, q, T, J, arm.lower, arm.upper, grad, smooth)
+    return c, grad
+
+
+def _fd_rows(arm, table, m, q, h=1e-6):
+    """−∂e/∂q by central differences (the rows' Jacobian convention: e falls by Je·dq)."""
+    D = np.empty((m, arm.dof))
+    for j in range(arm.dof):
+        dq = np.zeros(arm.dof)
+        dq[j] = h
+        D[:, j] = -(_rows(arm, table, m, q + dq)[0] - _rows(arm, table, m, q - dq)[0]) / (2 * h)
+    return D
+
+
+def _exact_goals(arm, rng, q):
+    """Goals whose rows have exact Jacobians at q: positions (world and tool boxes, some rows
+    outside), and orientation and axis cones that q misses."""
+    T = arm.fk(q)
+    other = arm.fk(arm.random_q(rng))
+    p = T[:3, 3] + rng.uniform(-0.2, 0.2, 3)
+    return [goals.Position(p), goals.Position(p, box=[0.05, 0.0, 0.3]),
+            goals.Position(p, box=[0.01, 0.2, 0.0], frame="tool"),
+            goals.Orientation(other[:3, :3], cone=0.05),
+            goals.Axis(rng.normal(size=3), rng.normal(size=3), cone=0.1)]
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_exact_rows_match_finite_differences(name):
+    arm = get_robot(name)
+    rng = np.random.default_rng(7)
+    for _ in range(10):
+        q = arm.random_q(rng)
+        for g in _exact_goals(arm, rng, q):
+            table = goal_table([g], arm.lower, arm.upper)
+            m = row_count([g])
+            e, Je, _ = _rows(arm, table, m, q)
+            active = np.abs(e) > 1e-6  # a hinge row at its kink has no derivative
+            np.testing.assert_allclose(Je[active], _fd_rows(arm, table, m, q)[active],
+                                       rtol=1e-5, atol=1e-7, err_msg=repr(g))
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_rotation_rows_predict_a_small_step_near_the_goal(name):
+    """Pose, Orientation, Axis and LookAt rows (no cone) near their goal: e(q + dq) ≈ e − Je·dq
+    to second order, and ‖e‖ is the angle reported."""
+    arm = get_robot(name)
+    rng = np.random.default_rng(8)
+    for _ in range(10):
+        q = arm.random_q(rng)
+        T = arm.fk(q + rng.normal(scale=1e-3, size=arm.dof))
+        a = rng.normal(size=3)
+        a /= np.linalg.norm(a)
+        for g in [goals.Pose(T), goals.Orientation(T[:3, :3]), goals.Axis(a, T[:3, :3] @ a),
+                  goals.LookAt(T[:3, 3] + 0.5 * (T[:3, :3] @ a), a)]:
+            table = goal_table([g], arm.lower, arm.upper)
+            m = row_count([g])
+            e, Je, worst = _rows(arm, table, m, q)
+            assert np.linalg.norm(e[-3:]) == pytest.approx(worst if m == 3 else
+                                                           np.linalg.norm(e[3:]), rel=1e-12)
+            dq = rng.normal(scale=1e-4, size=arm.dof)
+            predicted = e - Je @ dq
+            actual = _rows(arm, table, m, q + dq)[0]
+            assert np.linalg.norm(actual - predicted) < 0.05 * np.linalg.norm(e - actual), g
+
+
+def test_axis_rows_never_vanish_off_the_goal():
+    """An axis opposite its direction (θ = π) still has rows that point somewhere."""
+    arm = get_robot("panda")
+    q = arm.named_configurations["ready"]
+    a = arm.fk(q)[:3, 2]
+    table = goal_table([goals.Axis([0, 0, 1], -a)], arm.lower, arm.upper)
+    e, Je, worst = _rows(arm, table, 3, q)
+    assert worst == pytest.approx(np.pi)
+    assert np.linalg.norm(Je.T @ e) > 0.1
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_cost_gradients_match_finite_differences(name):
+    arm = get_robot(name)
+    rng = np.random.default_rng(9)
+    for _ in range(10):
+        q = arm.random_q(rng)
+        for g in [goals.Manipulability(weight=2.0), goals.LimitMargin(weight=0.5),
+                  goals.Posture(arm.random_q(rng), weights=rng.uniform(0, 2, arm.dof)),
+                  goals.Displacement(arm.random_q(rng))]:
+            table = goal_table([g], arm.lower, arm.upper)
+            _, grad = _cost(arm, table, q)
+            fd = np.empty(arm.dof)
+            for j in range(arm.dof):
+                dq = np.zeros(arm.dof)
+                dq[j] = 1e-6
+                fd[j] = (_cost(arm, table, q + dq)[0] - _cost(arm, table, q - dq)[0]) / 2e-6
+            np.testing.assert_allclose(grad, fd, rtol=1e-5, atol=1e-7, err_msg=repr(g))
+
+
+def test_cost_values_follow_their_formulas(rng):
+    arm = get_robot("iiwa14")
+    q = arm.random_q(rng)
+    J = np.empty((6, arm.dof))
+    fk_jacobian(arm.frames, arm.joint_types, q, np.empty((3, 4)), J)
+    w = np.sqrt(np.linalg.det(J @ J.T))
+    table = goal_table([goals.Manipulability()], arm.lower, arm.upper)
+    assert _cost(arm, table, q, smooth=False)[0] == pytest.approx(-w, rel=1e-12)
+    span = arm.upper - arm.lower
+    m = np.minimum((q - arm.lower) / span, (arm.upper - q) / span).min()
+    table = goal_table([goals.LimitMargin()], arm.lower, arm.upper)
+    assert _cost(arm, table, q, smooth=False)[0] == pytest.approx(-m, rel=1e-12)
+    smooth = _cost(arm, table, q)[0]
+    assert -m <= smooth <= -m + np.log(2 * arm.dof) / BETA
+    ref, weights = arm.random_q(rng), rng.uniform(0, 1, arm.dof)
+    table = goal_table([goals.Posture(ref, weights, weight=3.0)], arm.lower, arm.upper)
+    assert _cost(arm, table, q)[0] == pytest.approx(3.0 * np.sum(weights * (q - ref) ** 2))
