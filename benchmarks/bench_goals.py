@@ -27,17 +27,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
+import _peers
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import _peers  # noqa: E402
-
-from eosma import goals, solve_ik  # noqa: E402
-from eosma.kinematics._kernels import fk_jacobian  # noqa: E402
+from eosma import goals, solve_ik
+from eosma.kinematics._kernels import fk_jacobian
 
 TOL = 1e-9
 

@@ -28,9 +28,9 @@ from eosma.optim import (  # noqa: E402
 )
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
-           "Pose", "Problem", "algorithm_names", "get_robot", "minimize", "minimize_multi",
-           "goals", "pareto_ik", "register_algorithm", "robot_names", "solve_ik", "solve_ik_batch",
-           "solve_path", "straight_line"]
+           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "minimize",
+           "minimize_multi", "pareto_ik", "register_algorithm", "robot_names", "solve_ik",
+           "solve_ik_batch", "solve_path", "straight_line"]
 
 
 def __getattr__(name: str):

@@ -34,6 +34,10 @@ def _angle(a, b):
     return np.arctan2(np.linalg.norm(np.cross(a, b)), np.dot(a, b))
 
 
+def _rotation_angle(F, T):
+    return np.arccos(np.clip((np.trace(T[:3, :3].T @ F[:3, :3]) - 1) / 2, -1, 1))
+
+
 def _targets(chain, seed, count):
     rng = np.random.default_rng(seed)
     return [chain.fk(q) for q in chain.random_q(rng, count)]
@@ -66,10 +70,10 @@ def test_boxes_cones_and_gazes_are_met(panda):
         tool_box = goals.Position(p, box=box, frame="tool")
         for gs, check in [
             ([goals.Position(p, box=box), goals.Orientation(T[:3, :3], cone=cone)],
-             lambda F, p=p, box=box, cone=cone: (np.abs(p - F[:3, 3]) <= box + TOL).all()
-             and _angle(F[:3, 0], T[:3, 0]) <= 2 * cone + TOL),
+             lambda F, p=p, box=box, cone=cone, T=T: (np.abs(p - F[:3, 3]) <= box + TOL).all()
+             and _rotation_angle(F, T) <= cone + 1e-8),
             ([tool_box, goals.Axis([0, 0, 1], T[:3, 2], cone=cone)],
-             lambda F, p=p, box=box, cone=cone: (np.abs(F[:3, :3].T @ (p - F[:3, 3]))
+             lambda F, p=p, box=box, cone=cone, T=T: (np.abs(F[:3, :3].T @ (p - F[:3, 3]))
                                                  <= box + TOL).all()
              and _angle(F[:3, 2], T[:3, 2]) <= cone + TOL),
             ([goals.Position(T[:3, 3]), goals.LookAt(point)],
