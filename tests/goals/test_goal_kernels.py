@@ -26,11 +26,11 @@ def _rows(arm, table, m, q):
     return e, Je, worst
 
 
-def _cost(arm, table, q, smooth=True):
+def _cost(arm, table, q, sharpness=1.0):
     T, J = np.empty((3, 4)), np.empty((6, arm.dof))
     fk_jacobian(arm.frames, arm.joint_types, q, T, J)
     grad = np.zeros(arm.dof)
-    c = cost_terms(table, q, T, J, arm.lower, arm.upper, grad, smooth)
+    c = cost_terms(table, q, T, J, arm.lower, arm.upper, grad, sharpness)
     return c, grad
 
 
@@ -132,11 +132,11 @@ def test_cost_values_follow_their_formulas(rng):
     fk_jacobian(arm.frames, arm.joint_types, q, np.empty((3, 4)), J)
     w = np.sqrt(np.linalg.det(J @ J.T))
     table = goal_table([goals.Manipulability()], arm.lower, arm.upper)
-    assert _cost(arm, table, q, smooth=False)[0] == pytest.approx(-w, rel=1e-12)
+    assert _cost(arm, table, q, sharpness=0.0)[0] == pytest.approx(-w, rel=1e-12)
     span = arm.upper - arm.lower
     m = np.minimum((q - arm.lower) / span, (arm.upper - q) / span).min()
     table = goal_table([goals.LimitMargin()], arm.lower, arm.upper)
-    assert _cost(arm, table, q, smooth=False)[0] == pytest.approx(-m, rel=1e-12)
+    assert _cost(arm, table, q, sharpness=0.0)[0] == pytest.approx(-m, rel=1e-12)
     smooth = _cost(arm, table, q)[0]
     assert -m <= smooth <= -m + np.log(2 * arm.dof) / BETA
     ref, weights = arm.random_q(rng), rng.uniform(0, 1, arm.dof)

@@ -5,8 +5,9 @@ A target given as today becomes a :class:`~eosma.goals.Pose` or
 :class:`~eosma.goals.Displacement` cost (the closest solution). Compiled in
 :mod:`eosma.ik.goal_solver`: projected LM on the stacked constraint rows from ``x0`` (or
 ``q_ref``), the named configurations and uniform random starts; without costs the first exact
-start ends the search, with costs each exact solution walks down the costs in the
-constraints' null space and the least costly of :data:`EXACT_SOLUTIONS` is returned.
+start ends the search; with costs the :data:`DESCENDED` least costly of
+:data:`EXACT_SOLUTIONS` exact solutions walk down the costs in the constraints' null space,
+and the least costly walk is returned.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ from eosma.objectives.goals.table import goal_values
 
 NAME = "EOSMA-LM"
 STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
-EXACT_SOLUTIONS = 16  # with costs: exact solutions walked down, the best kept
+EXACT_SOLUTIONS = 32  # with costs: exact solutions collected
+DESCENDED = 4  # of which the least costly walk down the costs
 LM_STEPS = 30
 DESCENT_STEPS = 100
 _FROM = {FROM_X0: "x0", FROM_NAMED: "named", FROM_RANDOM: "random"}
@@ -83,6 +85,7 @@ def _budget(starts: int, exact: int) -> np.ndarray:
     budget = np.zeros(gs.N_BUDGET, dtype=np.int64)
     budget[gs.B_STARTS], budget[gs.B_EXACT] = starts, exact
     budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, DESCENT_STEPS
+    budget[gs.B_DESCENDED] = DESCENDED
     budget.setflags(write=False)
     return budget
 
@@ -152,7 +155,7 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, nam
         seed=seed_value, within_limits=within, history=np.zeros(0),
         kernel_time_s=kernel_time, compiled=True,
         settings={"method": NAME, "mode": "goals", "tol": tol, "max_failures": starts,
-                  "exact_solutions": exact, "lm_steps": LM_STEPS,
+                  "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,
                   "descent_steps": DESCENT_STEPS,
                   "goals": [g.label for g in listed]},
         found_from=_FROM.get(int(stats[STATUS]), ""), goals=values)

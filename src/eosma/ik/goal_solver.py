@@ -6,9 +6,12 @@ the best exact solution (:func:`solve_goals`).
 Per target, the starts come in EOSMA-LM's order (``x0``, the named configurations, uniform
 random starts; :func:`eosma.ik._solver.attempt_stream` gives attempt a its stream, so a
 target's answer depends only on the seed, the goals and its index). Without costs the first
-start whose constraints all reach ``tol`` ends the search. With costs each such start walks
-down the costs and the search goes on until ``budget[B_EXACT]`` exact solutions are in hand
-(or the starts run out); the one of least cost is returned.
+start whose constraints all reach ``tol`` ends the search. With costs the search goes on until
+``budget[B_EXACT]`` exact solutions are in hand (or the starts run out); the
+``budget[B_DESCENDED]`` least costly of them walk down the costs (:func:`descend`), and the
+least costly walk is returned. An LM start is cheap beside a walk, and exact solutions land
+on the self-motion branches with unequal odds, so many starts find the best branch more often
+than many walks.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from eosma._jit import njit
-from eosma._loops import clip_vec, copy_vec
+from eosma._loops import clip_vec, copy_vec, stable_argsort
 from eosma.ik._solver import (
     ATTEMPTS,
     FROM_NAMED,
@@ -29,6 +32,7 @@ from eosma.ik._solver import (
     attempt_stream,
 )
 from eosma.kinematics._kernels import fk_jacobian
+from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
 from eosma.optim.rng import rand
@@ -39,8 +43,8 @@ WORST, COST, EXACT = 0, 1, 7
 N_STATS = 9
 # Fields of the int64 budget: starts, exact solutions to collect (with costs), LM steps per
 # start, descent steps per exact solution
-B_STARTS, B_EXACT, B_STEPS, B_DESCENT = range(4)
-N_BUDGET = 4
+B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED = range(5)
+N_BUDGET = 5
 
 _LAMBDA0 = 1e-2
 _LAMBDA_MAX = 1e6
@@ -139,8 +143,9 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
     holds to ``tol``: each trial moves ``step`` rad along −(I − J⁺J)·∇c (the cost gradient
     with the constraint rows' part taken out, joints at a limit held), then LM corrects it
     back to ``tol``; it is kept when it holds and costs less (the step doubles, at most
-    0.5 rad), else the step halves. Stops below 1e-7 rad or after ``max_steps`` trials.
-    Returns (cost, FK evaluations)."""
+    0.5 rad), else the step halves. Stops below 1e-7 rad or after ``max_steps`` trials. With
+    a LimitMargin, whose smooth stand-in sharpens, two more walks at 10× and 100× the
+    sharpness go on from there. Returns (the true cost, FK evaluations)."""
     n = q.shape[0]
     T = np.empty((3, 4))
     J = np.empty((6, n))
@@ -152,10 +157,28 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
     d = np.empty(n)
     trial = np.empty(n)
     N = np.empty((n, n))
+    levels = 1
+    for k in range(table.shape[0]):
+        if table[k, KIND] == LIMIT_MARGIN:
+            levels = 3
+    evals = 0
+    for level in range(levels):
+        evals += _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, 10.0 ** level,
+                       _STEP0 if level == 0 else 0.01, errors, T, J, e, Je, g, g_trial, x, d,
+                       trial, N)
     fk_jacobian(frames, jtypes, q, T, J)
     constraint_rows(table, T, J, e, Je, errors)
-    c = cost_terms(table, q, T, J, lb, ub, g, True)
-    step = _STEP0
+    return cost_terms(table, q, T, J, lb, ub, g, 0.0), evals
+
+
+@njit(cache=True, error_model="numpy", inner=True)
+def _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, sharpness, step, errors, T, J,
+          e, Je, g, g_trial, x, d, trial, N):
+    """One walk of :func:`descend` at one sharpness; returns its FK evaluations."""
+    n = q.shape[0]
+    fk_jacobian(frames, jtypes, q, T, J)
+    constraint_rows(table, T, J, e, Je, errors)
+    c = cost_terms(table, q, T, J, lb, ub, g, sharpness)
     evals = 1
     k = 0
     while k < max_steps and step > _STEP_MIN:
@@ -196,7 +219,7 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
         evals += it + 2
         if worst <= tol:
             fk_jacobian(frames, jtypes, trial, T, J)
-            c_trial = cost_terms(table, trial, T, J, lb, ub, g_trial, True)
+            c_trial = cost_terms(table, trial, T, J, lb, ub, g_trial, sharpness)
             if c_trial < c:
                 copy_vec(q, trial)
                 copy_vec(g, g_trial)
@@ -205,9 +228,7 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
                 step = min(2.0 * step, _STEP_MAX)
                 continue
         step *= 0.5
-    fk_jacobian(frames, jtypes, q, T, J)
-    constraint_rows(table, T, J, e, Je, errors)
-    return cost_terms(table, q, T, J, lb, ub, g, False), evals
+    return evals
 
 
 @njit(cache=True, error_model="numpy")
@@ -218,9 +239,14 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
     n = lb.shape[0]
     q = np.empty(n)
     st = np.empty(4, dtype=np.uint64)
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
+    g = np.empty(n)
     has_x0 = x0.shape[0] == n
     n_seeded = (1 if has_x0 else 0) + named.shape[0]
-    best = np.inf
+    pool = np.empty((budget[B_EXACT] if has_costs else 0, n))
+    pool_cost = np.empty(pool.shape[0])
+    pool_kind = np.empty(pool.shape[0], dtype=np.int64)
     best_worst = np.inf
     found = 0
     stats[NFEV] = 0.0
@@ -248,26 +274,35 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
                 best_worst = worst
                 copy_vec(q_out, q)
             continue
-        cost = 0.0
-        if has_costs:
+        if not has_costs:
+            copy_vec(q_out, q)
+            status = kind
+            found = 1
+            break
+        copy_vec(pool[found], q)
+        fk_jacobian(frames, jtypes, q, T, J)
+        pool_cost[found] = cost_terms(table, q, T, J, lb, ub, g, 0.0)
+        pool_kind[found] = kind
+        found += 1
+        if found == pool.shape[0]:
+            break
+    if found > 0 and has_costs:
+        order = stable_argsort(pool_cost[:found])
+        best = np.inf
+        for t in range(min(found, budget[B_DESCENDED])):
+            copy_vec(q, pool[order[t]])
             cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
                                   errors)
             stats[NFEV] += evals
-        if found == 0 or cost < best:
-            best = cost
-            copy_vec(q_out, q)
-            status = kind
-        found += 1
-        if not has_costs or found >= budget[B_EXACT]:
-            break
-    T = np.empty((3, 4))
-    J = np.empty((6, n))
+            if cost < best:
+                best = cost
+                copy_vec(q_out, q)
+                status = pool_kind[order[t]]
     e = np.zeros(max(m, 1))
     Je = np.zeros((max(m, 1), n))
     fk_jacobian(frames, jtypes, q_out, T, J)
     stats[WORST] = constraint_rows(table, T, J, e, Je, errors)
-    g = np.empty(n)
-    stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, False)
+    stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, 0.0)
     stats[EXACT] = found
     stats[STATUS] = status
     within = True

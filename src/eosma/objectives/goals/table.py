@@ -68,10 +68,10 @@ def constraint_rows(table, T, J, e, Je, errors):
 
 
 @njit(cache=True, error_model="numpy")
-def cost_terms(table, q, T, J, lb, ub, grad, smooth):
+def cost_terms(table, q, T, J, lb, ub, grad, sharpness):
     """Σ weight × cost (a maximised value enters as its negative) into the return value and,
-    with ``smooth``, its gradient into grad (n,) (LimitMargin by its smooth stand-in then);
-    0 for a table without costs."""
+    with ``sharpness`` > 0, its gradient into grad (n,) (LimitMargin by its smooth stand-in of
+    that sharpness then); 0 for a table without costs."""
     for j in range(grad.shape[0]):
         grad[j] = 0.0
     total = 0.0
@@ -81,9 +81,9 @@ def cost_terms(table, q, T, J, lb, ub, grad, smooth):
         if kind == POSTURE:
             total += g[WEIGHT] * posture_cost(g, q, grad)
         elif kind == LIMIT_MARGIN:
-            total += g[WEIGHT] * limit_margin_cost(g, q, lb, ub, grad, smooth)
+            total += g[WEIGHT] * limit_margin_cost(g, q, lb, ub, grad, sharpness)
         elif kind == MANIPULABILITY:
-            total += g[WEIGHT] * manipulability_cost(g, J, grad, smooth)
+            total += g[WEIGHT] * manipulability_cost(g, J, grad, sharpness > 0.0)
     return total
 
 
@@ -105,6 +105,6 @@ def goal_values(table, q, T, J, lb, ub, m, out):
         if kind == POSTURE:
             out[k, 0] = posture_cost(g, q, grad)
         elif kind == LIMIT_MARGIN:
-            out[k, 0] = -limit_margin_cost(g, q, lb, ub, grad, False)
+            out[k, 0] = -limit_margin_cost(g, q, lb, ub, grad, 0.0)
         elif kind == MANIPULABILITY:
             out[k, 0] = -manipulability_cost(g, J, grad, False)
