@@ -35,6 +35,15 @@ def test_the_first_commands_are_the_ones_ci_runs():
     assert re.search(rf"^{re.escape(test_command)}$", ci, re.M)
 
 
+def test_the_goals_example_runs_and_every_goal_holds(capsys):
+    namespace: dict = {}
+    exec(compile(_block("### Goals", "python"), "README.md", "exec"), namespace)
+    res = namespace["res"]
+    assert res.success and res.goals[0].holds
+    assert [g.goal.label for g in res.goals] == ["Pose", "LimitMargin"]
+    assert "LimitMargin" in capsys.readouterr().out
+
+
 def test_the_python_example_runs_and_solves(capsys):
     namespace: dict = {}
     exec(compile(_block("## Python", "python"), "README.md", "exec"), namespace)

@@ -1,7 +1,7 @@
 """Compile ahead of time (``eosma warmup``): each task runs one tiny call through a compiled
 path, so numba compiles it once into the disk cache (:mod:`eosma._cache`) and later
 processes load it. By default the default IK method's kernels (one target and a batch, each
-with its EOSMA phase, and a path); with ``everything`` also every registered algorithm and the
+with its EOSMA phase, a path, and goals with their EOSMA phase); with ``everything`` also every registered algorithm and the
 Pareto front polish."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import numpy as np
 
 
 def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
+    from eosma.objectives import goals
     from eosma.ik import solve_ik, solve_ik_batch, solve_path
     from eosma.kinematics import get_robot
 
@@ -28,7 +29,12 @@ def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
             ("EOSMA-LM: its EOSMA phase, a batch",
              lambda: solve_ik_batch(arm, far, seed=0, max_failures=60)),
             ("EOSMA-LM: a path", lambda: solve_path(  # with a jump, so it is smoothed too
-                arm, T[[0, 0, 0, 1]], q0=arm.random_q(np.random.default_rng(1)), seed=0))]
+                arm, T[[0, 0, 0, 1]], q0=arm.random_q(np.random.default_rng(1)), seed=0)),
+            ("EOSMA-LM: goals, with costs", lambda: solve_ik(
+                arm, T[0], goals=[goals.Manipulability(), goals.LimitMargin()], seed=0)),
+            ("EOSMA-LM: goals, their EOSMA phase", lambda: solve_ik(
+                arm, goals=[goals.Position(far[0, :3, 3]), goals.Axis([0, 0, 1], [0, 0, 1])],
+                seed=0, max_failures=2))]
 
 
 def _algorithm_tasks() -> list[tuple[str, Callable[[], object]]]:

@@ -7,7 +7,9 @@ A target given as today becomes a :class:`~eosma.goals.Pose` or
 ``q_ref``), the named configurations and uniform random starts; without costs the first exact
 start ends the search; with costs the :data:`DESCENDED` least costly of
 :data:`EXACT_SOLUTIONS` exact solutions walk down the costs in the constraints' null space,
-and the least costly walk is returned.
+and the least costly walk is returned. When no start reaches the constraints,
+:data:`GLOBAL_STARTS` EOSMA runs on the goals' fitness follow (compiled on first need), as in
+EOSMA-LM; with costs, :data:`COST_GLOBAL_STARTS` run beside the random starts' solutions.
 """
 
 from __future__ import annotations
@@ -20,7 +22,16 @@ import numpy as np
 
 from eosma.checks import Param
 from eosma.ik import goal_solver as gs
-from eosma.ik._solver import FROM_NAMED, FROM_RANDOM, FROM_X0, NFEV, STATUS, WITHIN
+from eosma.ik._solver import (
+    FROM_GLOBAL,
+    FROM_NAMED,
+    FROM_RANDOM,
+    FROM_X0,
+    NFEV,
+    NOT_REACHED,
+    STATUS,
+    WITHIN,
+)
 from eosma.ik.result import IKResult
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
@@ -34,7 +45,10 @@ EXACT_SOLUTIONS = 32  # with costs: exact solutions collected
 DESCENDED = 4  # of which the least costly walk down the costs
 LM_STEPS = 30
 DESCENT_STEPS = 100
-_FROM = {FROM_X0: "x0", FROM_NAMED: "named", FROM_RANDOM: "random"}
+GLOBAL_STARTS = 20  # EOSMA runs when no start reached the constraints (EOSMA-LM's budget)
+COST_GLOBAL_STARTS = 0  # EOSMA runs beside the exact solutions of random starts, with costs
+GLOBAL_POP, GLOBAL_ITERS, LONG_LM_STEPS = 20, 30, 300
+_FROM = {FROM_X0: "x0", FROM_NAMED: "named", FROM_RANDOM: "random", FROM_GLOBAL: "global"}
 _STARTS = Param(STARTS, 1, 10**6, integer=True)
 _EXACT = Param(EXACT_SOLUTIONS, 1, 10**6, integer=True)
 
@@ -81,11 +95,13 @@ def goal_list(chain: Chain, target, goals, mode: str | None, q_ref) -> tuple[kin
 
 
 @lru_cache(maxsize=64)
-def _budget(starts: int, exact: int) -> np.ndarray:
+def _budget(starts: int, exact: int, global_starts: int) -> np.ndarray:
     budget = np.zeros(gs.N_BUDGET, dtype=np.int64)
     budget[gs.B_STARTS], budget[gs.B_EXACT] = starts, exact
     budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, DESCENT_STEPS
     budget[gs.B_DESCENDED] = DESCENDED
+    budget[gs.B_GLOBAL], budget[gs.B_POP] = global_starts, GLOBAL_POP
+    budget[gs.B_ITERS], budget[gs.B_LONG_STEPS] = GLOBAL_ITERS, LONG_LM_STEPS
     budget.setflags(write=False)
     return budget
 
@@ -123,10 +139,16 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, nam
     root, seed_value = root_words(seed)
     q, stats = np.empty(chain.dof), np.zeros(gs.N_STATS)
     errors = np.zeros((len(listed), 2))
+    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, m, has_costs,
+            tol)
     t0 = time.perf_counter()
-    gs.solve_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, m,
-                   has_costs, tol, start[0] if start.shape[0] else start.ravel(), named,
-                   root, 0, _budget(starts, exact), q, stats, errors)
+    gs.solve_goals(*args, start[0] if start.shape[0] else start.ravel(), named, root, 0,
+                   _budget(starts, exact, 0), q, stats, errors)
+    reached = int(stats[STATUS]) != NOT_REACHED
+    global_starts = COST_GLOBAL_STARTS if has_costs and reached else GLOBAL_STARTS
+    if global_starts and (has_costs or not reached):
+        gs.solve_goals_global(*args, root, 0, _budget(starts, exact, global_starts), q, stats,
+                              errors)
     kernel_time = time.perf_counter() - t0
     values = report(chain, listed, table, q, tol)
     within = bool(stats[WITHIN])
@@ -156,6 +178,6 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, nam
         kernel_time_s=kernel_time, compiled=True,
         settings={"method": NAME, "mode": "goals", "tol": tol, "max_failures": starts,
                   "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,
-                  "descent_steps": DESCENT_STEPS,
+                  "descent_steps": DESCENT_STEPS, "global_starts": global_starts,
                   "goals": [g.label for g in listed]},
         found_from=_FROM.get(int(stats[STATUS]), ""), goals=values)

@@ -21,7 +21,9 @@ import numpy as np
 from eosma._jit import njit
 from eosma._loops import clip_vec, copy_vec, stable_argsort
 from eosma.ik._solver import (
+    _EOSMA_PARAMS,
     ATTEMPTS,
+    FROM_GLOBAL,
     FROM_NAMED,
     FROM_RANDOM,
     FROM_X0,
@@ -31,10 +33,12 @@ from eosma.ik._solver import (
     WITHIN,
     attempt_stream,
 )
-from eosma.kinematics._kernels import fk_jacobian
+from eosma.kinematics._kernels import ChainArrays, fk_jacobian
+from eosma.objectives.dispatch import IK_GOALS
 from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
+from eosma.optim.eosma import eosma_kernel
 from eosma.optim.rng import rand
 
 # Columns of ``stats`` beyond those of eosma.ik._solver it shares (NFEV, ATTEMPTS, STATUS,
@@ -42,9 +46,11 @@ from eosma.optim.rng import rand
 WORST, COST, EXACT = 0, 1, 7
 N_STATS = 9
 # Fields of the int64 budget: starts, exact solutions to collect (with costs), LM steps per
-# start, descent steps per exact solution
-B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED = range(5)
-N_BUDGET = 5
+# start descent steps per exact solution, exact solutions walked, then the EOSMA phase: its
+# starts, population, iterations and LM steps after each
+B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED, B_GLOBAL, B_POP, B_ITERS, B_LONG_STEPS \
+    = range(9)
+N_BUDGET = 9
 
 _LAMBDA0 = 1e-2
 _LAMBDA_MAX = 1e6
@@ -298,8 +304,18 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
                 best = cost
                 copy_vec(q_out, q)
                 status = pool_kind[order[t]]
+    _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors):
+    """Fill stats (and each goal's errors) for the answer q_out."""
+    n = q_out.shape[0]
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
     e = np.zeros(max(m, 1))
     Je = np.zeros((max(m, 1), n))
+    g = np.empty(n)
     fk_jacobian(frames, jtypes, q_out, T, J)
     stats[WORST] = constraint_rows(table, T, J, e, Je, errors)
     stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, 0.0)
@@ -309,3 +325,57 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
     for j in range(n):
         within = within and lb[j] <= q_out[j] <= ub[j]
     stats[WITHIN] = 1.0 if within else 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, index, budget,
+                       q_out, stats, errors):
+    """The EOSMA phase after :func:`solve_goals` (q_out and stats as it left them), compiled
+    apart so that a first goal solve compiles no EOSMA: ``budget[B_GLOBAL]`` runs of EOSMA
+    (N = ``budget[B_POP]``, ``budget[B_ITERS]`` iterations, the scenario 2 operators of
+    EOSMA-LM's global phase) on the goals' fitness
+    (:func:`~eosma.objectives.goals.table.goal_fitness`: the constraints' weighted errors
+    plus the costs), each best point refined by ``budget[B_LONG_STEPS]`` LM steps; an exact
+    one walks down the costs, and the least costly answer of both phases is kept. Without
+    costs the first exact run ends it."""
+    n = lb.shape[0]
+    problem = (np.int64(IK_GOALS), np.int64(1), ChainArrays(frames, jtypes), table, lb, ub,
+               np.int64(0))
+    q = np.empty(n)
+    st = np.empty(4, dtype=np.uint64)
+    X0 = np.empty((budget[B_POP], n))
+    found = int(stats[EXACT])
+    best = stats[COST] if found > 0 else np.inf
+    nearest = stats[WORST]
+    status = int(stats[STATUS])
+    for r in range(budget[B_GLOBAL]):
+        attempt_stream(root, index, budget[B_STARTS] + r, st)
+        for i in range(X0.shape[0]):
+            for j in range(n):
+                X0[i, j] = lb[j] + (ub[j] - lb[j]) * rand(st)
+        x, _, ev, _, _ = eosma_kernel(problem, lb, ub, X0, budget[B_ITERS], np.int64(1 << 62),
+                                      -np.inf, st, _EOSMA_PARAMS)
+        copy_vec(q, x)
+        clip_vec(q, lb, ub)
+        worst, it = converge_goals(frames, jtypes, q, lb, ub, table, m, tol,
+                                   budget[B_LONG_STEPS], errors)
+        stats[NFEV] += ev + it + 1
+        stats[ATTEMPTS] += 1
+        if not worst <= tol:
+            if found == 0 and worst < nearest:
+                nearest = worst
+                copy_vec(q_out, q)
+            continue
+        cost = 0.0
+        if has_costs:
+            cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
+                                  errors)
+            stats[NFEV] += evals
+        if found == 0 or cost < best:
+            best = cost
+            copy_vec(q_out, q)
+            status = FROM_GLOBAL
+        found += 1
+        if not has_costs:
+            break
+    _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)

@@ -4,6 +4,7 @@ A problem is a plain tuple that numba can type and cache (see :class:`~eosma.obj
 in one of two layouts::
 
     (kind, n_obj, chain, target, params, ref)   # IK_RECORD: an IK kind of ik_kernel
+    (kind, n_obj, chain, table, lower, upper, 0)  # GOAL_RECORD: goals (objectives.goals)
     (kind, n_obj, shift, key)                   # a test function, or PYTHON with its key
 
 with ``chain`` one :class:`~eosma.kinematics._kernels.ChainArrays` record (frames, joint
@@ -14,10 +15,10 @@ population at once. Numba cannot cache a kernel that receives a function as an a
 the objective is chosen by ``kind`` inside one compiled dispatcher instead; Python callables go
 through an object-mode callback (a few µs per population, nothing per individual).
 
-The two layouts have different lengths, and numba prunes a branch on ``len(problem)`` before
-it types the function: a kernel compiled for an IK problem compiles neither the test functions
-nor the object-mode callback (about 2 s of a first EOSMA compile, issue 11), and one compiled
-for the others compiles no kinematics.
+The layouts have different lengths, and numba prunes a branch on ``len(problem)`` before it
+types the function: a kernel compiled for an IK problem compiles neither the test functions,
+the goals nor the object-mode callback (about 2 s of a first EOSMA compile, issue 11), and one
+compiled for the others compiles no kinematics.
 """
 
 from __future__ import annotations
@@ -26,11 +27,14 @@ import numpy as np
 
 from eosma._jit import njit, objmode
 from eosma.checks import real_array
+from eosma.objectives.goals.table import goal_fitness
 from eosma.objectives.ik_kernel import ik_batch
 from eosma.objectives.test_functions import test_function_value
 
 PYTHON = 0  # a Python callable, through an object-mode callback
 IK_RECORD = 6  # the length of an IK problem's record; the others have 4
+GOAL_RECORD = 7  # the length of a goal problem's record
+IK_GOALS = 7  # the kind of a goal problem
 
 _CALLBACKS: dict[int, object] = {}
 
@@ -56,6 +60,9 @@ def evaluate(problem, X, f):
         ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X,
                  f[:, np.newaxis])
         return
+    if len(problem) == GOAL_RECORD:
+        goal_fitness(problem[2], problem[3], problem[4], problem[5], X, f[:, np.newaxis])
+        return
     kind = problem[0]
     if kind == PYTHON:
         key = problem[3]
@@ -73,6 +80,9 @@ def evaluate_multi(problem, X, F):
     P = X.shape[0]
     if len(problem) == IK_RECORD:
         ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X, F)
+        return
+    if len(problem) == GOAL_RECORD:
+        goal_fitness(problem[2], problem[3], problem[4], problem[5], X, F)
         return
     if problem[0] == PYTHON:
         key = problem[3]

@@ -82,6 +82,19 @@ class Problem:
                    callback=func, name=name or getattr(func, "__name__", "python"))
 
     @classmethod
+    def goals(cls, chain, goals, *, name: str = "") -> Problem:
+        """The metaheuristics' objective of ``goals`` (:mod:`eosma.objectives.goals`) for
+        ``chain`` over its joint box: Σ weight × error of the constraints plus Σ weight ×
+        cost (:func:`~eosma.objectives.goals.table.goal_fitness`)."""
+        from eosma.objectives.goals import check_goals, goal_table
+
+        listed = check_goals(goals)
+        return cls(kind=dispatch.IK_GOALS, lower=chain.lower, upper=chain.upper,
+                   frames=chain.frames, joint_types=chain.joint_types,
+                   target=goal_table(listed, chain.lower, chain.upper),
+                   name=name or f"{chain.name}:goals")
+
+    @classmethod
     def test_function(cls, name: str, dim: int, *, bound: float | None = None,
                       shift: np.ndarray | None = None) -> Problem:
         """A classic benchmark (sphere, rastrigin, …) on [−bound, bound]^dim, optionally shifted."""
@@ -101,6 +114,10 @@ class Problem:
             return (np.int64(self.kind), np.int64(self.n_obj),
                     ChainArrays(self.frames, self.joint_types), self.target, self.params,
                     self.vec)
+        if self.kind == dispatch.IK_GOALS:
+            return (np.int64(self.kind), np.int64(self.n_obj),
+                    ChainArrays(self.frames, self.joint_types), self.target, self.lower,
+                    self.upper, np.int64(0))
         return np.int64(self.kind), np.int64(self.n_obj), self.vec, np.int64(key)
 
     def bind(self) -> _Bound:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from eosma._jit import njit
+from eosma.kinematics._kernels import fk_jacobian
 from eosma.objectives.goals.axis import axis_rows
 from eosma.objectives.goals.layout import (
     AXIS,
@@ -108,3 +109,46 @@ def goal_values(table, q, T, J, lb, ub, m, out):
             out[k, 0] = -limit_margin_cost(g, q, lb, ub, grad, 0.0)
         elif kind == MANIPULABILITY:
             out[k, 0] = -manipulability_cost(g, J, grad, False)
+
+
+@njit(cache=True, error_model="numpy")
+def stacked_rows(table):
+    """The number of constraint rows of ``table`` (Pose 6, the others 3)."""
+    m = 0
+    for k in range(table.shape[0]):
+        kind = int(table[k, KIND])
+        if kind == POSE:
+            m += 6
+        elif kind == POSITION or kind == ORIENTATION or kind == AXIS or kind == LOOK_AT:
+            m += 3
+    return m
+
+
+# Inlined into the objective dispatch (as ik_batch is): one compiled library fewer under every
+# algorithm that solves a goal problem.
+@njit(cache=True, error_model="numpy", inline="always")
+def goal_fitness(chain, table, lb, ub, X, F):
+    """The metaheuristics' value of every row of X into F[:, 0]: Σ weight × error over the
+    constraints (a Pose's as Eq. 28, ½·position + ½·angle) plus Σ weight × cost (a
+    maximised value as its negative), so that the constraints' violation is scored first
+    and the costs break ties among points that meet them."""
+    n = X.shape[1]
+    m = max(stacked_rows(table), 1)
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
+    e = np.empty(m)
+    Je = np.empty((m, n))
+    errors = np.zeros((table.shape[0], 2))
+    grad = np.empty(n)
+    for i in range(X.shape[0]):
+        q = X[i]
+        fk_jacobian(chain.frames, chain.joint_types, q, T, J)
+        constraint_rows(table, T, J, e, Je, errors)
+        v = 0.0
+        for k in range(table.shape[0]):
+            kind = int(table[k, KIND])
+            if kind == POSE:
+                v += table[k, WEIGHT] * 0.5 * (errors[k, 0] + errors[k, 1])
+            elif kind == POSITION or kind == ORIENTATION or kind == AXIS or kind == LOOK_AT:
+                v += table[k, WEIGHT] * errors[k, 0]
+        F[i, 0] = v + cost_terms(table, q, T, J, lb, ub, grad, 0.0)
