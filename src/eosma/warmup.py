@@ -1,8 +1,8 @@
 """Compile ahead of time (``eosma warmup``): each task runs one tiny call through a compiled
 path, so numba compiles it once into the disk cache (:mod:`eosma._cache`) and later
 processes load it. By default the default IK method's kernels (one target and a batch, each
-with its EOSMA phase, a path, and goals with their EOSMA phase); with ``everything`` also every registered algorithm and the
-Pareto front polish."""
+with its EOSMA phase, a path, and goals with their EOSMA phase); with ``everything`` also
+every registered algorithm and the Pareto front polish."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ import numpy as np
 
 
 def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
-    from eosma.objectives import goals
     from eosma.ik import solve_ik, solve_ik_batch, solve_path
     from eosma.kinematics import get_robot
+    from eosma.objectives import goals
 
     arm = get_robot("panda")
     T = arm.fk(arm.random_q(np.random.default_rng(0), 2))
