@@ -1,7 +1,7 @@
-"""Input checks shared by every entry point: a parameter's declared domain (:class:`Param`) and
-real-valued arrays (:func:`real_array`). TypeError for a wrong type (bool, str, complex,
-object), ValueError for a value outside its domain; each message names what was checked,
-the domain and the value given. Nothing here imports the rest of eosma."""
+"""Input checks shared by every entry point: a parameter's declared domain (:class:`Param`),
+switches (:func:`flag`) and real-valued arrays (:func:`real_array`). TypeError for a wrong type
+(bool, str, complex, object), ValueError for a value outside its domain; each message names
+what was checked, the domain and the value given. Nothing here imports the rest of eosma."""
 
 from __future__ import annotations
 
@@ -81,6 +81,14 @@ class Param:
         if not inside:
             raise ValueError(f"{what} must be {self.describe()}, got {_show(value)}")
         return int(v) if self.integer else float(v)
+
+
+def flag(value: Any, what: str) -> bool:
+    """``value`` as a bool: True or False (NumPy's too); a TypeError for anything else (a
+    string such as ``'no'`` is true to Python, an int is a number, not a switch)."""
+    if isinstance(value, bool | np.bool_):
+        return bool(value)
+    raise TypeError(f"{what} must be True or False, got {_show(value)} ({type(value).__name__})")
 
 
 def real_array(value: Any, what: str, *, ndim: int | tuple[int, ...] | None = None,

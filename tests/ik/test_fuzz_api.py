@@ -261,7 +261,8 @@ def test_unknown_robots_and_methods_are_clear_errors(name):
 
 def test_a_path_without_q0_and_a_target_1e200_m_away_are_clear():
     """Two cases the fuzzing found: q0=None raised IndexError from inside solve_path, and a
-    distance whose squares overflow warned and was reported as inf."""
+    distance whose squares overflow warned and was reported as inf (such a target is now
+    refused, by its distance, without a warning)."""
     chain = get_robot("panda")
     poses = chain.fk(chain.random_q(np.random.default_rng(0), 3))
     with pytest.raises(ValueError, match="q0 must be the 7 joint angles"):
@@ -270,8 +271,8 @@ def test_a_path_without_q0_and_a_target_1e200_m_away_are_clear():
     far[0, 3] = 1e200
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        res = solve_ik(chain, far, max_failures=2)
-    assert not res.success and "the target is 1e+200 m from the base, beyond" in res.reason
+        with pytest.raises(ValueError, match=r"the target is 1e\+200 m from the base, more"):
+            solve_ik(chain, far, max_failures=2)
 
 
 PAPER_METHODS = ("EOSMA", "DE", "PSO", "CMA-ES", "L-SHADE", "SMA", "EO", "eosma", "BOGUS")

@@ -112,7 +112,20 @@ def add_solve_parser(sub) -> None:
                "  eosma solve --robot iiwa14 --target 0.5 0 0.6 --euler ZYX 0 90 0 "
                "--angle-unit deg\n"
                "  eosma solve --robot panda --targets-file poses.csv --out solutions.csv "
-               "--seed 1")
+               "--seed 1\n"
+               "  eosma solve --robot panda --target 0.5 0 0.3 --axis 0 0 1 0 0 -1 "
+               "--maximize manipulability\n"
+               "      (the tool's z axis straight down, the roll free: the most manipulable "
+               "answer)\n"
+               "  eosma solve --robot panda --target 400 100 500 --rpy 180 0 90 --length-unit "
+               "mm --angle-unit deg \\\n"
+               "      --position-box 1 1 5 --orientation-cone 2 --maximize margin\n"
+               "      (within 1 mm, 1 mm, 5 mm and 2° of the pose, as far from the joint limits "
+               "as that allows)\n"
+               "  eosma solve --robot panda --goals goals.toml --json\n"
+               "      (goals.toml: [[goals]] kind = \"Position\" p = [0.4, 0, 0.5], then "
+               "[[goals]] kind = \"LookAt\"\n"
+               "       point = [1, 0, 0.5]: each goal a table, in m and rad)")
     add_robot_args(p)
     add_pose_args(p)
     p.add_argument("--targets-file", metavar="FILE", type=file_name,
@@ -145,8 +158,52 @@ def add_solve_parser(sub) -> None:
                    help="unit of the target position (default m)")
     p.add_argument("--angle-unit", choices=ANGLE_UNITS, default="rad",
                    help="unit of the target angles and of the printed joints (default rad)")
-    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--json", action="store_true",
+                   help="print JSON (with goals: a \"goals\" list, each goal's value at the "
+                        "answer)")
+    add_goal_args(p)
     p.set_defaults(func=cmd_solve)
+
+
+def add_goal_args(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group(
+        "goals", "What the target leaves free (eosma.goals; one target, --method EOSMA-LM "
+                 "only): constraints held\nto 1e-9, costs made small while they hold. A "
+                 "position --target stays a position; a pose\nwith --position-box or "
+                 "--orientation-cone is held only that closely; --target may be left\nout "
+                 "when --axis, --look-at or --goals gives a constraint.")
+    g.add_argument("--axis", nargs=6, type=real(), metavar=("AX", "AY", "AZ", "DX", "DY", "DZ"),
+                   help="the tool axis AX AY AZ (in the tool frame) along the world direction "
+                        "DX DY DZ, the roll about it free")
+    g.add_argument("--axis-cone", type=real(0), metavar="ANGLE",
+                   help="with --axis: within ANGLE of the direction, in --angle-unit (default "
+                        "0)")
+    g.add_argument("--position-box", nargs=3, type=real(0), metavar=("HX", "HY", "HZ"),
+                   help="the tool's origin anywhere within these half-widths of the target "
+                        "position, in --length-unit")
+    g.add_argument("--box-frame", choices=("world", "tool"),
+                   help="axes of --position-box: the world's (default) or the tool's")
+    g.add_argument("--orientation-cone", type=real(0), metavar="ANGLE",
+                   help="the tool's rotation within ANGLE of the target's, in --angle-unit")
+    g.add_argument("--look-at", nargs=3, type=real(), metavar=("X", "Y", "Z"),
+                   help="point the tool's z axis (or --look-axis) at this world point, in "
+                        "--length-unit")
+    g.add_argument("--look-axis", nargs=3, type=real(), metavar=("AX", "AY", "AZ"),
+                   help="the tool axis of --look-at, in the tool frame (default 0 0 1)")
+    g.add_argument("--maximize", nargs="+", action="extend", choices=("manipulability",
+                                                                      "margin"),
+                   metavar="WHAT",
+                   help="manipulability (√det(J·Jᵀ)) and/or margin (the distance from the "
+                        "joint limits, a share of each range): a cost each, repeatable")
+    g.add_argument("--posture", nargs="+", type=real(), metavar="Q",
+                   help="stay near these joints, in --angle-unit (a Posture cost)")
+    g.add_argument("--goals", metavar="FILE", type=file_name,
+                   help="goals in a TOML file ([[goals]] tables) or a JSON one (a list of "
+                        "objects): kind = a goal class (Pose, Position, Orientation, Axis, "
+                        "LookAt, Posture, Displacement, LimitMargin, Manipulability), the other "
+                        "keys its keyword arguments (e.g. kind = \"Axis\", local_axis = [0, 0, "
+                        "1], direction = [0, 0, -1], cone = 0.1); lengths in m and angles in "
+                        "rad inside the file, whatever the units of the command line")
 
 
 def add_pareto_parser(sub) -> None:

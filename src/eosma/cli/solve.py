@@ -20,6 +20,13 @@ from eosma.cli.common import (
     print_result,
     start_joints,
 )
+from eosma.cli.goals import (
+    check_goal_options,
+    given_goal_options,
+    goal_lines,
+    goal_list,
+    has_target,
+)
 from eosma.cli.io import InputError, check_out_file, json_text, note
 from eosma.cli.rows import csv_bool, read_rows_file, scale_rows, write_csv
 
@@ -97,13 +104,20 @@ def cmd_solve(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik
     from eosma.precompile import start as start_precompile
 
+    given = given_goal_options(args)
     if args.targets_file:
+        if given:
+            raise InputError(f"{given[0]} goes with one target, not --targets-file (goals do "
+                             "not run on a batch); solve the targets one at a time")
         return _solve_batch(args)
     if args.out is not None:
         raise InputError("--out goes with --targets-file")
+    if given:
+        return _solve_goals(args, given)
     if args.target is None and args.matrix_json is None:
         raise InputError("give the target: --target X Y Z [A B G], --target X Y Z --quat W X "
-                         "Y Z, --matrix-json FILE, or many in --targets-file FILE")
+                         "Y Z, --matrix-json FILE, many in --targets-file FILE, or goals "
+                         "(--goals FILE, --axis, --look-at)")
     start_precompile(args.method)  # a registry algorithm's helpers on a second core
     chain = chain_of(args)
     target = parse_target(args, chain)
@@ -124,6 +138,27 @@ def cmd_solve(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise InputError(str(exc)) from None
     print_result(res, args)
+    return 0 if res.success else 1
+
+
+def _solve_goals(args: argparse.Namespace, given: list[str]) -> int:
+    """``eosma solve`` with goal options: EOSMA-LM on the target's constraint and the
+    goals (:mod:`eosma.cli.goals`); one line per goal after the usual result."""
+    from eosma.ik import solve_ik
+
+    check_goal_options(args, given)
+    chain = chain_of(args)
+    target = parse_target(args, chain) if has_target(args) else None
+    goals = goal_list(args, chain, target)
+    starts = start_joints(args, chain)
+    try:
+        res = solve_ik(chain, goals=goals, seed=args.seed, max_failures=args.max_failures,
+                       x0=starts.get("x0"), q_ref=starts.get("q_ref"))
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    print_result(res, args)
+    if not args.json:
+        print("\n".join(goal_lines(res.goals or [])))
     return 0 if res.success else 1
 
 

@@ -33,6 +33,7 @@ from eosma.ik._solver import (
     WITHIN,
 )
 from eosma.ik.result import IKResult
+from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
 from eosma.kinematics._kernels import fk_jacobian
@@ -95,11 +96,11 @@ def goal_list(chain: Chain, target, goals, mode: str | None, q_ref) -> tuple[kin
 
 
 @lru_cache(maxsize=64)
-def _budget(starts: int, exact: int, global_starts: int) -> np.ndarray:
+def _budget(starts: int, exact: int, global_starts: int, descended: int) -> np.ndarray:
     budget = np.zeros(gs.N_BUDGET, dtype=np.int64)
     budget[gs.B_STARTS], budget[gs.B_EXACT] = starts, exact
     budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, DESCENT_STEPS
-    budget[gs.B_DESCENDED] = DESCENDED
+    budget[gs.B_DESCENDED] = descended
     budget[gs.B_GLOBAL], budget[gs.B_POP] = global_starts, GLOBAL_POP
     budget[gs.B_ITERS], budget[gs.B_LONG_STEPS] = GLOBAL_ITERS, LONG_LM_STEPS
     budget.setflags(write=False)
@@ -124,9 +125,8 @@ def report(chain: Chain, goals: tuple[kinds.Goal, ...], table: np.ndarray, q: np
     return values
 
 
-def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, named,
-          root_words, joint_rows, starts: int | None = None,
-          exact: int | None = None) -> IKResult:
+def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
+          starts: int | None = None, exact: int | None = None) -> IKResult:
     """EOSMA-LM on ``goals`` (and the target's constraint); ``time_s`` is set by the
     caller."""
     listed = goal_list(chain, target, goals, mode, q_ref)
@@ -142,13 +142,13 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref, nam
     args = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, m, has_costs,
             tol)
     t0 = time.perf_counter()
-    gs.solve_goals(*args, start[0] if start.shape[0] else start.ravel(), named, root, 0,
-                   _budget(starts, exact, 0), q, stats, errors)
+    gs.solve_goals(*args, start[0] if start.shape[0] else start.ravel(), named(chain), root, 0,
+                   _budget(starts, exact, 0, DESCENDED), q, stats, errors)
     reached = int(stats[STATUS]) != NOT_REACHED
     global_starts = COST_GLOBAL_STARTS if has_costs and reached else GLOBAL_STARTS
     if global_starts and (has_costs or not reached):
-        gs.solve_goals_global(*args, root, 0, _budget(starts, exact, global_starts), q, stats,
-                              errors)
+        gs.solve_goals_global(*args, root, 0, _budget(starts, exact, global_starts, DESCENDED),
+                              q, stats, errors)
     kernel_time = time.perf_counter() - t0
     values = report(chain, listed, table, q, tol)
     within = bool(stats[WITHIN])

@@ -1,7 +1,7 @@
-"""Compiled core of EOSMA-LM on goals (:mod:`eosma.objectives.goals`): projected
-Levenberg–Marquardt on the stacked constraint rows (:func:`converge_goals`), descent of the
-costs in the constraints' null space (:func:`descend`), and the multi-start search that keeps
-the best exact solution (:func:`solve_goals`).
+"""Compiled core of EOSMA-LM on goals (:mod:`eosma.objectives.goals`): the multi-start search
+that keeps the best exact solution (:func:`solve_goals`), its EOSMA phase
+(:func:`solve_goals_global`) and their batches, over the local kernels of
+:mod:`eosma.ik.goal_lm` (LM on the constraint rows, descent of the costs in their null space).
 
 Per target, the starts come in EOSMA-LM's order (``x0``, the named configurations, uniform
 random starts; :func:`eosma.ik._solver.attempt_stream` gives attempt a its stream, so a
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from eosma._jit import njit
+from eosma._jit import njit, prange
 from eosma._loops import clip_vec, copy_vec, stable_argsort
 from eosma.ik._solver import (
     _EOSMA_PARAMS,
@@ -31,13 +31,14 @@ from eosma.ik._solver import (
     NOT_REACHED,
     STATUS,
     WITHIN,
+    _row,
     attempt_stream,
 )
+from eosma.ik.goal_lm import converge_goals, descend
 from eosma.kinematics._kernels import ChainArrays, fk_jacobian
 from eosma.objectives.dispatch import IK_GOALS
-from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN
-from eosma.objectives.goals.linalg import cholesky, cholesky_solve
-from eosma.objectives.goals.table import constraint_rows, cost_terms
+from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, MANIPULABILITY, POSTURE, VEC
+from eosma.objectives.goals.table import constraint_rows, cost_terms, goal_values, stacked_rows
 from eosma.optim.eosma import eosma_kernel
 from eosma.optim.rng import rand
 
@@ -51,191 +52,6 @@ N_STATS = 9
 B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED, B_GLOBAL, B_POP, B_ITERS, B_LONG_STEPS \
     = range(9)
 N_BUDGET = 9
-
-_LAMBDA0 = 1e-2
-_LAMBDA_MAX = 1e6
-_STEP0, _STEP_MAX, _STEP_MIN = 0.1, 0.5, 1e-7  # descent steps, rad
-_CORRECTION_STEPS = 20
-
-
-@njit(cache=True, error_model="numpy", inner=True)
-def _normal_step(Je, e, m, lam2, free, N, dq):
-    """dq = (J_fᵀ·J_f + λ²I)⁻¹·J_fᵀ·e over the free joints (frozen ones: dq = 0)."""
-    n = dq.shape[0]
-    for a in range(n):
-        for b in range(a + 1):
-            s = 0.0
-            if free[a] and free[b]:
-                for r in range(m):
-                    s += Je[r, a] * Je[r, b]
-            N[a, b] = s
-            N[b, a] = s
-        N[a, a] += lam2 if free[a] else 1.0
-        s = 0.0
-        if free[a]:
-            for r in range(m):
-                s += Je[r, a] * e[r]
-        dq[a] = s
-    if not cholesky(N, n):
-        return False
-    cholesky_solve(N, n, dq)
-    return True
-
-
-@njit(cache=True, error_model="numpy")
-def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
-    """Projected LM from q (in place, inside [lb, ub]) until every constraint of ``table``
-    holds to ``tol``; a joint at a limit that the step pushes outwards is frozen for that
-    step, as in :func:`eosma.ik.lm_kernels.converge`. Returns (largest error, steps), with
-    each goal's errors in ``errors`` (G, 2)."""
-    n = q.shape[0]
-    T = np.empty((3, 4))
-    J = np.empty((6, n))
-    e = np.zeros(max(m, 1))
-    Je = np.zeros((max(m, 1), n))
-    e_new = np.zeros(max(m, 1))
-    Je_new = np.zeros((max(m, 1), n))
-    q_new = np.empty(n)
-    dq = np.empty(n)
-    N = np.empty((n, n))
-    free = np.ones(n, dtype=np.bool_)
-    fk_jacobian(frames, jtypes, q, T, J)
-    worst = constraint_rows(table, T, J, e, Je, errors)
-    cost = 0.0
-    for r in range(m):
-        cost += e[r] * e[r]
-    lam = _LAMBDA0
-    it = 0
-    while it < max_iter and not worst <= tol:
-        it += 1
-        for j in range(n):
-            free[j] = True
-        if not _normal_step(Je, e, m, lam * lam, free, N, dq):
-            break
-        blocked = False
-        for j in range(n):
-            if (q[j] <= lb[j] and dq[j] < 0.0) or (q[j] >= ub[j] and dq[j] > 0.0):
-                free[j] = False
-                blocked = True
-        if blocked and not _normal_step(Je, e, m, lam * lam, free, N, dq):
-            break
-        for j in range(n):
-            q_new[j] = min(max(q[j] + dq[j], lb[j]), ub[j])
-        fk_jacobian(frames, jtypes, q_new, T, J)
-        worst_new = constraint_rows(table, T, J, e_new, Je_new, errors)
-        cost_new = 0.0
-        for r in range(m):
-            cost_new += e_new[r] * e_new[r]
-        if cost_new < cost:
-            copy_vec(q, q_new)
-            for r in range(m):
-                e[r] = e_new[r]
-                for j in range(n):
-                    Je[r, j] = Je_new[r, j]
-            worst, cost = worst_new, cost_new
-            lam = max(lam / 3.0, 1e-12)
-        else:
-            lam *= 4.0
-            if lam > _LAMBDA_MAX:
-                break
-    fk_jacobian(frames, jtypes, q, T, J)  # errors of q itself (a rejected trial wrote them)
-    worst = constraint_rows(table, T, J, e, Je, errors)
-    return worst, it
-
-
-@njit(cache=True, error_model="numpy")
-def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
-    """Walk an exact solution q (in place) down the costs of ``table`` while every constraint
-    holds to ``tol``: each trial moves ``step`` rad along −(I − J⁺J)·∇c (the cost gradient
-    with the constraint rows' part taken out, joints at a limit held), then LM corrects it
-    back to ``tol``; it is kept when it holds and costs less (the step doubles, at most
-    0.5 rad), else the step halves. Stops below 1e-7 rad or after ``max_steps`` trials. With
-    a LimitMargin, whose smooth stand-in sharpens, two more walks at 10× and 100× the
-    sharpness go on from there. Returns (the true cost, FK evaluations)."""
-    n = q.shape[0]
-    T = np.empty((3, 4))
-    J = np.empty((6, n))
-    e = np.zeros(max(m, 1))
-    Je = np.zeros((max(m, 1), n))
-    g = np.empty(n)
-    g_trial = np.empty(n)
-    x = np.empty(n)
-    d = np.empty(n)
-    trial = np.empty(n)
-    N = np.empty((n, n))
-    levels = 1
-    for k in range(table.shape[0]):
-        if table[k, KIND] == LIMIT_MARGIN:
-            levels = 3
-    evals = 0
-    for level in range(levels):
-        evals += _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, 10.0 ** level,
-                       _STEP0 if level == 0 else 0.01, errors, T, J, e, Je, g, g_trial, x, d,
-                       trial, N)
-    fk_jacobian(frames, jtypes, q, T, J)
-    constraint_rows(table, T, J, e, Je, errors)
-    return cost_terms(table, q, T, J, lb, ub, g, 0.0), evals
-
-
-@njit(cache=True, error_model="numpy", inner=True)
-def _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, sharpness, step, errors, T, J,
-          e, Je, g, g_trial, x, d, trial, N):
-    """One walk of :func:`descend` at one sharpness; returns its FK evaluations."""
-    n = q.shape[0]
-    fk_jacobian(frames, jtypes, q, T, J)
-    constraint_rows(table, T, J, e, Je, errors)
-    c = cost_terms(table, q, T, J, lb, ub, g, sharpness)
-    evals = 1
-    k = 0
-    while k < max_steps and step > _STEP_MIN:
-        k += 1
-        # x = (JeᵀJe + εI)⁻¹·JeᵀJe·g: the part of g that moves the constraint rows
-        for j in range(n):
-            s = 0.0
-            for r in range(m):
-                t = 0.0
-                for i in range(n):
-                    t += Je[r, i] * g[i]
-                s += Je[r, j] * t
-            x[j] = s
-        for a in range(n):
-            for b in range(a + 1):
-                s = 0.0
-                for r in range(m):
-                    s += Je[r, a] * Je[r, b]
-                N[a, b] = s
-                N[b, a] = s
-            N[a, a] += 1e-10
-        if not cholesky(N, n):
-            break
-        cholesky_solve(N, n, x)
-        norm = 0.0
-        for j in range(n):
-            d[j] = x[j] - g[j]
-            if (q[j] <= lb[j] and d[j] < 0.0) or (q[j] >= ub[j] and d[j] > 0.0):
-                d[j] = 0.0
-            norm += d[j] * d[j]
-        norm = np.sqrt(norm)
-        if not norm > 1e-14:
-            break
-        for j in range(n):
-            trial[j] = min(max(q[j] + step * d[j] / norm, lb[j]), ub[j])
-        worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, m, tol,
-                                   _CORRECTION_STEPS, errors)
-        evals += it + 2
-        if worst <= tol:
-            fk_jacobian(frames, jtypes, trial, T, J)
-            c_trial = cost_terms(table, trial, T, J, lb, ub, g_trial, sharpness)
-            if c_trial < c:
-                copy_vec(q, trial)
-                copy_vec(g, g_trial)
-                constraint_rows(table, T, J, e, Je, errors)
-                c = c_trial
-                step = min(2.0 * step, _STEP_MAX)
-                continue
-        step *= 0.5
-    return evals
-
 
 @njit(cache=True, error_model="numpy")
 def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, root, index,
@@ -309,7 +125,8 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors):
-    """Fill stats (and each goal's errors) for the answer q_out."""
+    """Fill stats and each goal's values (errors, and the costs' values in their own sense:
+    :func:`~eosma.objectives.goals.table.goal_values`) for the answer q_out."""
     n = q_out.shape[0]
     T = np.empty((3, 4))
     J = np.empty((6, n))
@@ -319,6 +136,7 @@ def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, error
     fk_jacobian(frames, jtypes, q_out, T, J)
     stats[WORST] = constraint_rows(table, T, J, e, Je, errors)
     stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, 0.0)
+    goal_values(table, q_out, T, J, lb, ub, m, errors)
     stats[EXACT] = found
     stats[STATUS] = status
     within = True
@@ -379,3 +197,61 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
         if not has_costs:
             break
     _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _table_shape(table):
+    """(stacked constraint rows, whether it has costs) of one goal table."""
+    has_costs = False
+    for k in range(table.shape[0]):
+        kind = int(table[k, KIND])
+        if kind == POSTURE or kind == LIMIT_MARGIN or kind == MANIPULABILITY:
+            has_costs = True
+    return stacked_rows(table), has_costs
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def solve_goals_many(frames, jtypes, lb, ub, tables, tol, X0, named, root, first_index,
+                     budget, Q, S, E):
+    """:func:`solve_goals` on every table of ``tables`` (M, G, W) over all threads; X0 has 0,
+    1 or M rows. Row i draws from streams of its index alone, as one solve does."""
+    for i in prange(tables.shape[0]):
+        m, has_costs = _table_shape(tables[i])
+        solve_goals(frames, jtypes, lb, ub, tables[i], m, has_costs, tol, _row(X0, i), named,
+                    root, first_index + i, budget, Q[i], S[i], E[i])
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def solve_goals_pending(frames, jtypes, lb, ub, tables, tol, root, first_index, budget, rows,
+                        Q, S, E):
+    """:func:`solve_goals_global` on the rows ``rows`` (int64) over all threads."""
+    for p in prange(rows.shape[0]):
+        i = rows[p]
+        m, has_costs = _table_shape(tables[i])
+        solve_goals_global(frames, jtypes, lb, ub, tables[i], m, has_costs, tol, root,
+                           first_index + i, budget, Q[i], S[i], E[i])
+
+
+@njit(cache=True, error_model="numpy")
+def track_goals(frames, jtypes, lb, ub, tables, tol, q0, named, root, budget, Q, S, E):
+    """A path of goal tables (K, G, W), writable, whose last goal is a Displacement: waypoint
+    k starts from the answer to k − 1 (k = 0 from q0), which its Displacement row is set to,
+    so each answer is the solution closest to the previous one that the walk reaches; the
+    random starts and the EOSMA phase run only where that start fails. After a waypoint not
+    reached, the next starts from the last answer that was."""
+    n = lb.shape[0]
+    prev = np.empty(n)
+    copy_vec(prev, q0)
+    last = tables.shape[1] - 1
+    for k in range(tables.shape[0]):
+        table = tables[k]
+        for j in range(n):
+            table[last, VEC + j] = prev[j]
+        m, has_costs = _table_shape(table)
+        solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, prev, named, root, k,
+                    budget, Q[k], S[k], E[k])
+        if S[k, STATUS] == NOT_REACHED:
+            solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, k,
+                               budget, Q[k], S[k], E[k])
+        if S[k, STATUS] != NOT_REACHED:
+            copy_vec(prev, Q[k])

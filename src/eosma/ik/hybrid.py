@@ -47,7 +47,6 @@ triples (three seeds of the same 10,000), failures fell from 27 (nearest rule, 7
 
 from __future__ import annotations
 
-import os
 import time
 from functools import lru_cache
 from typing import Any
@@ -55,10 +54,20 @@ from typing import Any
 import numpy as np
 
 from eosma._tiers import Tiered
-from eosma.checks import Param, real_array
+from eosma.checks import Param
 from eosma.ik import _solver
-from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
-from eosma.ik.target import as_pose_rows, as_target, beyond_reach, pose_matrix_problem
+from eosma.ik.result import IKBatchResult, IKResult
+from eosma.ik.starts import joint_rows, root_words
+from eosma.ik.starts import named as _named
+from eosma.ik.target import (
+    as_pose_rows,
+    as_target,
+    beyond_reach,
+    check_reach,
+    mark_far_rows,
+    pose_matrix_problem,
+)
+from eosma.ik.threads import parallel_section
 from eosma.kinematics import Chain
 from eosma.kinematics._kernels import euler_eq26, pose_fault, rotation_defect
 from eosma.kinematics.pose import ROTATION_TOL
@@ -78,8 +87,6 @@ LM_STEPS = 30  # per start
 LONG_LM_STEPS = 300  # after an EOSMA start, and from a q_ref near the target
 GLOBAL_POP, GLOBAL_ITERS = 20, 30
 NULL_GAIN = 0.1
-SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
-JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
 
 
@@ -100,67 +107,12 @@ _FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
                _solver.FROM_NAMED: "named", _solver.FROM_LOCAL: "local",
                _solver.FROM_RANDOM: "random", _solver.FROM_GLOBAL: "global"}
 _NO_HISTORY = np.zeros(0)
-_MASK64 = (1 << 64) - 1
-
-
-def root_words(seed) -> tuple[np.ndarray, int | None]:
-    """The four 64-bit root words of ``seed`` (an int ≥ 0, a SeedSequence, a Generator or
-    None for fresh entropy) and the int to report (the drawn one when ``seed`` is None)."""
-    if seed is None:
-        seed = int.from_bytes(os.urandom(8), "little")  # (secrets would cost 3 ms of import)
-    if isinstance(seed, np.random.SeedSequence):
-        return seed.generate_state(4, np.uint64), None
-    if isinstance(seed, np.random.Generator):
-        return seed.integers(0, _MASK64, size=4, dtype=np.uint64, endpoint=True), None
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
-        raise TypeError(f"seed must be a non-negative integer, a SeedSequence or a Generator, "
-                        f"got {seed!r}")
-    value = int(seed)
-    if value < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {value}")
-    words = [0, 0, 0, 0]
-    k = 0
-    while True:  # fold the integer's 64-bit words into four
-        words[k % 4] ^= (value >> (64 * k)) & _MASK64
-        k += 1
-        if value >> (64 * k) == 0:
-            break
-    return np.array(words, dtype=np.uint64), value
-
-
-@lru_cache(maxsize=64)
-def _named(chain: Chain) -> np.ndarray:
-    values = list(chain.named_configurations.values())
-    if not values:
-        return np.zeros((0, chain.dof))
-    return np.ascontiguousarray(np.clip(np.array(values, dtype=float), chain.lower, chain.upper))
-
-
-def joint_rows(chain: Chain, q, name: str, count: int | None = None) -> np.ndarray:
-    """``q`` as (1, n) (one joint vector) or, for a batch of ``count``, (count, n); an empty
-    (0, n) for None. A TypeError for anything but real numbers, a clear ValueError for a wrong
-    shape, NaN or inf."""
-    n = chain.dof
-    if q is None:
-        return _no_rows(n)
-    arr = np.array(real_array(q, name), order="C", ndmin=1)
-    shapes = f"({n},)" if count is None else f"({n},) or ({count}, {n})"
-    if arr.shape == (n,):
-        arr = arr.reshape(1, n)
-    elif count is None or arr.shape != (count, n):
-        raise ValueError(f"{name} must have shape {shapes} for {chain.name}, got {arr.shape}")
-    return arr
-
-
-@lru_cache(maxsize=64)
-def _no_rows(n: int) -> np.ndarray:
-    """The (0, n) rows of an absent x0 or q_ref (shared: nothing can be written into them)."""
-    return np.zeros((0, n))
 
 
 _TOL = Param(TOL, 0, low_open=True)
 _MAX_FAILURES = Param(MAX_FAILURES, 1, 10**6, integer=True)
 _NULL_GAIN = Param(NULL_GAIN, 0, 1)
+_MAX_STEP = Param(None, 0, low_open=True)
 
 
 def _check(tol, max_failures, null_gain) -> tuple[float, int | None, float]:
@@ -233,8 +185,8 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     """Solve every row; returns (Q, S, compiled): compiled is False when the local phase of a
     single row ran as its Python twin (:mod:`eosma._tiers`, the same bits)."""
     m = rows.shape[0]
-    Q = np.empty((m, chain.dof))
-    S = np.empty((m, _solver.N_STATS))
+    Q = np.full((m, chain.dof), np.nan)  # NaN, never uninitialised memory, where none wrote
+    S = np.full((m, _solver.N_STATS), np.nan)
     named = _named(chain) if global_phase else _named(chain)[:0]
     rows = _read_only(rows)
     budget = _budget(max_failures, global_phase)
@@ -248,12 +200,18 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
             _solver.solve_global(*args, rows[0], use_rot, tol, x0, q_ref, named, null_gain,
                                  root, first, budget, _solver.GLOBAL_WEIGHTS, Q[0], S[0])
         return Q, S, compiled
-    kernel = _solver.solve_many_parallel if parallel else _solver.solve_many
-    kernel(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root, first, budget, Q, S)
+    if parallel:  # one at a time where numba's threading layer needs it (eosma.ik.threads)
+        with parallel_section():
+            _solver.solve_many_parallel(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain,
+                                        root, first, budget, Q, S)
+    else:
+        _solver.solve_many(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root, first,
+                           budget, Q, S)
     pending = np.flatnonzero(S[:, _solver.STATUS] == _solver.PENDING)
     if pending.size:
-        _solver.solve_pending(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root,
-                              first, budget, _solver.GLOBAL_WEIGHTS, pending, Q, S)
+        with parallel_section():
+            _solver.solve_pending(*args, rows, use_rot, tol, X0, Q_ref, named, null_gain, root,
+                                  first, budget, _solver.GLOBAL_WEIGHTS, pending, Q, S)
     return Q, S, True
 
 
@@ -318,9 +276,7 @@ def solve(chain: Chain, target, *, mode: str | None = None, seed=None,
 
         tol, _, _ = _check(tol, None, null_gain)
         return goal_solve.solve(chain, target, goals, mode=mode, seed=seed, tol=tol, x0=x0,
-                                q_ref=q_ref, named=_named(chain), root_words=root_words,
-                                joint_rows=joint_rows, starts=max_failures,
-                                exact=exact_solutions)
+                                q_ref=q_ref, starts=max_failures, exact=exact_solutions)
     return _solve(chain, target, mode=mode, seed=seed, max_failures=max_failures, tol=tol,
                   x0=x0, q_ref=q_ref, null_gain=null_gain, metric=metric, global_phase=True)
 
@@ -346,6 +302,7 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
                          "the paper's Euler metric")
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     rows, has_rotation = _pose_row(target)
+    check_reach(chain, rows[0, 0, :, 3])
     use_rot = _mode(mode, has_rotation)
     max_failures = _failures(max_failures, rows, use_rot)
     X0 = joint_rows(chain, x0, "x0")
@@ -389,14 +346,15 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
     t0 = time.perf_counter()
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     rows, has_rotation, bad = as_pose_rows(targets)
+    mark_far_rows(chain, rows, bad)  # a bad row, as NaN is: its errors would overflow
     use_rot = _mode(mode, has_rotation)
     max_failures = _failures(max_failures, rows, use_rot)
     m = rows.shape[0]
     X0 = joint_rows(chain, x0, "x0", m)
     Q_ref = joint_rows(chain, q_ref, "q_ref", m)
     root, seed_value = root_words(seed)
-    Q = np.empty((m, chain.dof))
-    S = np.empty((m, _solver.N_STATS))
+    Q = np.full((m, chain.dof), np.nan)
+    S = np.full((m, _solver.N_STATS), np.nan)
     for start in range(0, m, BATCH_CHUNK):
         stop = min(start + BATCH_CHUNK, m)
         part = slice(start, stop)
@@ -425,79 +383,3 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
 
 def _part(rows: np.ndarray, part: slice) -> np.ndarray:
     return rows[part] if rows.shape[0] > 1 else rows
-
-
-def _has_jump(Q: np.ndarray) -> bool:
-    """Whether a joint path (rows in order) has a step over JUMP_FACTOR × its median step."""
-    steps = np.abs(np.diff(Q, axis=0)).max(axis=1)
-    return steps.size > 1 and bool(steps.max() > JUMP_FACTOR * np.median(steps))
-
-
-def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float | None = None,
-               max_step: float | None = None, seed=None, max_failures: int | None = None,
-               null_gain: float = NULL_GAIN, smooth: bool = True) -> PathResult:
-    """EOSMA-LM along ``poses`` in order: pose k is refined from the answer to pose k − 1
-    (pose 0 from ``q0``), so the branch of ``q0`` is followed. Then, with ``smooth`` (the
-    default), the whole path's squared joint motion Σ‖q_k − q_{k−1}‖² is minimised in the
-    null spaces with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`; pose 0 and the
-    first pose after one not reached stay as solved), when the greedy pass has a step over
-    ``JUMP_FACTOR`` (2) times its median step: that pass drifts along the self-motion and then
-    jumps, and smoothing spreads such jumps over the path. A pose that only a fallback start
-    reaches, a pose not reached, and a joint step over ``max_step`` (rad, largest joint change)
-    are each reported as a :class:`Discontinuity`."""
-    t0 = time.perf_counter()
-    tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
-    if not isinstance(smooth, bool | np.bool_):
-        raise TypeError(f"smooth must be True or False, got {smooth!r}")
-    if max_step is not None and not (isinstance(max_step, int | float) and max_step > 0
-                                     and np.isfinite(max_step)):
-        raise ValueError(f"max_step must be a positive number of radians, got {max_step!r}")
-    rows, has_rotation, bad = as_pose_rows(poses)
-    use_rot = _mode(mode, has_rotation)
-    max_failures = _failures(max_failures, rows, use_rot)
-    if q0 is None:
-        raise ValueError(f"q0 must be the {chain.dof} joint angles (rad) the path starts from, "
-                         "got None")
-    start = joint_rows(chain, q0, "q0")[0]
-    root, seed_value = root_words(seed)
-    k = rows.shape[0]
-    Q = np.empty((k, chain.dof))
-    S = np.empty((k, _solver.N_STATS))
-    _solver.track(chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows),
-                  use_rot, tol, start, _named(chain), null_gain, root, _budget(max_failures),
-                  _solver.GLOBAL_WEIGHTS, Q, S)
-    success = _success(S, tol, use_rot)
-    success &= np.array([b is None for b in bad])  # a bad row is never reached
-    sweeps = 0
-    if smooth and k > 2 and _has_jump(Q[success]):
-        fixed = ~success
-        fixed[0] = True
-        fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
-        errors = S[:, [_solver.POS, _solver.ROT]]
-        from eosma.ik import path_smooth  # compiled code only paths need: loaded with them
-
-        sweeps, _, _ = path_smooth.smooth_path(
-            chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows), use_rot,
-            tol, Q, fixed, SMOOTH_SWEEPS, errors)
-        S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
-    steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
-    breaks = []
-    for i in range(k):
-        status = int(S[i, _solver.STATUS])
-        if not success[i]:
-            breaks.append(Discontinuity(i, "not reached: " + _reason(
-                chain, S[i], rows[i, 0, :, 3], tol, use_rot, bad[i])))
-        elif status != _solver.FROM_Q_REF:
-            breaks.append(Discontinuity(i, f"reached only from a {_FOUND_FROM[status]} start, "
-                                           f"off the branch of the previous pose"))
-        elif max_step is not None and steps[i] > max_step:
-            breaks.append(Discontinuity(i, f"joint step {steps[i]:.3g} rad is over max_step "
-                                           f"{max_step:g}"))
-    return PathResult(
-        q=Q, success=success, position_error=S[:, _solver.POS].copy(),
-        rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(k, np.nan),
-        steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0,
-        mode="pose" if use_rot else "position", seed=seed_value,
-        settings={**settings(tol, max_failures, null_gain, use_rot), "max_step": max_step,
-                  "smooth": smooth, "smooth_sweeps": int(sweeps)},
-    )

@@ -9,9 +9,10 @@ from typing import Any
 
 import numpy as np
 
-from eosma.checks import Param
+from eosma.checks import Param, real_array
 from eosma.ik.result import IKResult
-from eosma.ik.target import as_target, beyond_reach, distance, ik_problem
+from eosma.ik.starts import check_turns
+from eosma.ik.target import as_target, beyond_reach, check_reach, distance, ik_problem
 from eosma.kinematics import Chain, euler_eq26, rotation_error
 from eosma.optim import OptimizeResult, get_algorithm, minimize
 from eosma.paper import MAX_FAILURES, PRESETS, SUCCESS_THRESHOLD, TABLE3
@@ -74,6 +75,11 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
     """``algorithm`` run by the paper's rule (see the module text); the best run is returned,
     with ``success=False`` and a reason when none met the rule."""
     tgt = as_target(target)
+    check_reach(chain, tgt.position)
+    for name, q in (("x0", x0), ("q_ref", q_ref)):  # a shape or NaN is refused further on
+        arr = None if q is None else real_array(q, name, finite=False)
+        if arr is not None and arr.ndim in (1, 2) and arr.shape[-1] == chain.dof:
+            check_turns(chain, arr, name)
     if mode is None:
         mode = "pose" if tgt.has_orientation else "position"
     if mode not in SCENARIOS:

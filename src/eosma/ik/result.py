@@ -88,6 +88,10 @@ class IKBatchResult:
     settings: dict[str, Any] = field(default_factory=dict, repr=False)
     # which of a row's target rotations was reached (0 … 3 for Eq. 26 poses; −1: none)
     rotation_index: np.ndarray | None = field(default=None, repr=False)
+    # with goals: their labels, and (M, G) each row's values (a constraint's error, a cost's
+    # value in its own sense)
+    goals: list[str] | None = field(default=None, repr=False)
+    goal_values: np.ndarray | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -105,7 +109,11 @@ class IKBatchResult:
                  "position_error": _json_float(self.position_error[i]),
                  "rotation_error": _json_float(self.rotation_error[i]),
                  "nfev": int(self.nfev[i]), "attempts": int(self.attempts[i]),
-                 "found_from": self.found_from[i]} for i in range(len(self))]
+                 "found_from": self.found_from[i],
+                 **({} if self.goals is None or self.goal_values is None else
+                    {"goals": self.goals,
+                     "goal_values": [_json_float(v) for v in self.goal_values[i]]})}
+                for i in range(len(self))]
 
 
 @dataclass
@@ -130,6 +138,9 @@ class PathResult:
     mode: str
     seed: int | None
     settings: dict[str, Any] = field(default_factory=dict, repr=False)
+    # with goals: their labels, and (K, G) each pose's values, as IKBatchResult's
+    goals: list[str] | None = field(default=None, repr=False)
+    goal_values: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def max_step(self) -> float:

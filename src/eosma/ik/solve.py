@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import time
 
-from eosma.ik import hybrid
+from eosma.ik import hybrid, path_solve
 from eosma.ik.methods import DEFAULT, get_ik_method, solve_with
 from eosma.ik.result import IKBatchResult, IKResult, PathResult
 from eosma.kinematics import Chain, get_robot
@@ -51,10 +51,11 @@ def solve_ik(robot: str | Chain, target=None, *, method: str = DEFAULT,
     return res
 
 
-def solve_ik_batch(robot: str | Chain, targets, *, seed=None, x0=None, q_ref=None,
+def solve_ik_batch(robot: str | Chain, targets=None, *, seed=None, x0=None, q_ref=None,
                    tol: float | None = None, max_failures: int | None = None,
                    mode: str | None = None, null_gain: float = hybrid.NULL_GAIN,
-                   on_progress=None) -> IKBatchResult:
+                   on_progress=None, goals=None,
+                   exact_solutions: int | None = None) -> IKBatchResult:
     """EOSMA-LM on many targets at once, in parallel over targets in compiled code.
 
     ``targets``: (M, 3) positions, (M, 6) paper poses or (M, 4, 4) matrices; ``x0`` / ``q_ref``
@@ -62,25 +63,56 @@ def solve_ik_batch(robot: str | Chain, targets, *, seed=None, x0=None, q_ref=Non
     its index i alone, so its answer does not depend on the batch size, the chunking or the
     thread count. A row
     with NaN, a matrix that is not a rotation, or a pose out of reach gets ``success=False``
-    and its reason; the other rows are still solved. ``on_progress(done, total)`` is called
-    as chunks finish.
+    and its reason; the other rows are still solved. A target more than 10 times the arm's
+    reach from its base (a unit mistake) is such a row too, with ``q`` NaN, as is a NaN row.
+    ``x0`` / ``q_ref`` more than a full turn outside the joint limits (degrees for radians)
+    are a ValueError; slightly outside, they are clipped. ``on_progress(done, total)`` is
+    called as chunks finish.
+
+    ``goals`` (:mod:`eosma.goals`): one list for every row or one per row (the same kinds in
+    the same order), each row's target its Pose or Position constraint ahead of them
+    (:mod:`eosma.ik.goal_batch`); ``goal_values`` (M, G) gives each goal's value per row.
+
+    Threads: calls from several Python threads at once are safe and give each the answers it
+    gives alone. Under numba's ``workqueue`` threading layer (not thread-safe: chosen by
+    ``NUMBA_THREADING_LAYER=workqueue``, or where neither OpenMP nor TBB is installed) their
+    parallel kernels take turns; under ``omp`` or ``tbb`` they run side by side.
     """
+    if goals is not None or targets is None:
+        from eosma.ik import goal_batch  # compiled code only goals need: loaded with them
+
+        return goal_batch.solve_batch(get_robot(robot), targets, goals, mode=mode, seed=seed,
+                                      x0=x0, q_ref=q_ref, tol=tol, max_failures=max_failures,
+                                      exact_solutions=exact_solutions,
+                                      on_progress=on_progress)
     return hybrid.solve_batch(get_robot(robot), targets, mode=mode, seed=seed, x0=x0, q_ref=q_ref,
                               tol=tol, max_failures=max_failures, null_gain=null_gain,
                               on_progress=on_progress)
 
 
-def solve_path(robot: str | Chain, poses, *, q0, tol: float | None = None,
+def solve_path(robot: str | Chain, poses=None, *, q0, tol: float | None = None,
                max_step: float | None = None, mode: str | None = None, seed=None,
                max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
-               smooth: bool = True) -> PathResult:
+               smooth: bool = True, goals=None) -> PathResult:
     """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`), each refined from the
     previous answer (the first from ``q0``), so the closest branch is followed; then, with
     ``smooth``, where that greedy pass has a step over twice its median step, the path's total
     squared joint motion is minimised with every pose kept, which spreads its jumps over the
     poses around them. Every discontinuity (a joint step over ``max_step`` rad, a pose
     reached only by leaving the branch, a pose not reached) is listed in ``discontinuities``
-    with its index and reason."""
-    return hybrid.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
+    with its index and reason.
+
+    ``goals`` (:mod:`eosma.goals`): one list for every pose or one per pose, as in
+    :func:`solve_ik_batch`; each pose's answer is then the solution of its goals closest to
+    the previous answer that the null-space walk reaches (:mod:`eosma.ik.goal_path`), so a
+    free roll, a box or a cone is used to stay near the previous joints (no smoothing pass).
+    """
+    if goals is not None or poses is None:
+        from eosma.ik import goal_path  # compiled code only goals need: loaded with them
+
+        return goal_path.solve_path(get_robot(robot), poses, goals, q0=q0, tol=tol,
+                                    max_step=max_step, mode=mode, seed=seed,
+                                    max_failures=max_failures)
+    return path_solve.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
                              mode=mode, seed=seed, max_failures=max_failures,
                              null_gain=null_gain, smooth=smooth)

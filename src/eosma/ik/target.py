@@ -76,6 +76,50 @@ def beyond_reach(chain: Chain, position: np.ndarray) -> str:
             f"{chain.reach:.3f} m")
 
 
+FAR = 10  # a target more than FAR × the arm's reach from its base is a unit mistake
+
+
+def far_problem(chain: Chain, position: np.ndarray) -> str | None:
+    """Why the solvers refuse ``position``: more than :data:`FAR` times the arm's reach from
+    its base (millimetres given for metres; from about 1e150 m on, every error overflows to
+    inf and no attempt is better than another), as the command line's reach check; else
+    None."""
+    far = distance(position, chain.frames[0, :, 3])
+    if not far > FAR * chain.reach:  # within, or NaN (reported as such)
+        return None
+    shown = f"{far:.4g} m" if math.isfinite(far) else f"more than {np.finfo(float).max:.4g} m"
+    return (f"the target is {shown} from the base, more than {FAR} times the reach of "
+            f"{chain.name} (at most {chain.reach:.3f} m); give positions in metres")
+
+
+def check_reach(chain: Chain, position: np.ndarray, what: str = "") -> None:
+    """A ValueError (prefixed with ``what``) when :func:`far_problem` refuses ``position``."""
+    problem = far_problem(chain, position)
+    if problem is not None:
+        raise ValueError(what + problem)
+
+
+def far_rows(chain: Chain, rows: np.ndarray) -> dict[int, str]:
+    """Row index → why, for each row of (M, K, 3, 4) pose rows that :func:`far_problem`
+    refuses (NaN rows are not among them)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = np.linalg.norm(rows[:, 0, :, 3] - chain.frames[0, :, 3], axis=1)
+    found = {}
+    for i in np.flatnonzero(d > FAR * chain.reach * (1 - 1e-9)):  # an overflow is inf
+        problem = far_problem(chain, rows[i, 0, :, 3])  # the same test, as one vector
+        if problem is not None:
+            found[int(i)] = problem
+    return found
+
+
+def mark_far_rows(chain: Chain, rows: np.ndarray, reasons: list[str | None]) -> None:
+    """Make every row of (M, K, 3, 4) pose rows that :func:`far_problem` refuses a bad row,
+    in place: NaN (the solver skips it) with its reason."""
+    for i, problem in far_rows(chain, rows).items():
+        reasons[i] = problem
+        rows[i] = np.nan
+
+
 _POSE_FAULTS = {_kernels.POSE_OK: None, _kernels.POSE_NOT_FINITE: "contains NaN or inf",
                 _kernels.POSE_NOT_ROTATION: "the upper-left 3×3 block is not a rotation",
                 _kernels.POSE_LAST_ROW: "last row must be (0, 0, 0, 1)"}
@@ -129,7 +173,7 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
     mistake), not a row to skip."""
     arr = real_array(targets, "targets", finite=False)  # NaN rows are reported per row
     if arr.ndim == 3 and arr.shape[1:] == (4, 4):
-        rows = np.ascontiguousarray(arr[:, None, :3, :])
+        rows = np.array(arr[:, None, :3, :], order="C")  # a copy: bad rows are set to NaN
         has_rotation = True
     elif arr.ndim == 2 and arr.shape[1] in (3, 6):
         has_rotation = arr.shape[1] == 6

@@ -10,10 +10,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eosma._tiers import quick
-from eosma.checks import real_array
+from eosma.checks import Param, real_array
 from eosma.kinematics import _kernels
 
 MAX_EXTENT = 1e4  # m or rad: no real arm has a link offset or a joint limit beyond this
+_LIMIT_TOL = Param(0.0, 0)  # within_limits' slack (rad or m)
 
 
 def check_limits(lower: Iterable[float], upper: Iterable[float], joints: Iterable[str]) -> None:
@@ -205,6 +206,7 @@ class Chain:
         return arr
 
     def within_limits(self, q: np.ndarray, tol: float = 0.0) -> bool:
+        tol = _LIMIT_TOL.check(tol, "tol")
         q = self.check_q(q)
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eosma._tiers import quick
-from eosma.checks import real_array
+from eosma.checks import flag, real_array
 from eosma.kinematics._kernels import rotation_defect
 from eosma.kinematics.orientation import (
     check_eq26,
@@ -42,6 +42,7 @@ def _position(p) -> np.ndarray:
 
 
 def _angles(angles, count: int, degrees: bool, what: str) -> np.ndarray:
+    degrees = flag(degrees, "degrees")  # not degrees='no', which Python reads as true
     a = real_array(angles, what).reshape(-1).astype(np.float64)
     if a.shape != (count,) or not np.all(np.isfinite(a)):
         raise ValueError(f"{what} must be {count} finite numbers, got {a.tolist()}")

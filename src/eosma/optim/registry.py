@@ -9,11 +9,13 @@ from __future__ import annotations
 import importlib
 import importlib.metadata
 import re
+import sys
 import threading
 import warnings
 from dataclasses import replace
 
-from eosma.checks import Param
+from eosma._jit import is_kernel
+from eosma.checks import Param, flag
 from eosma.optim.ask_tell import AskTellAlgorithm
 from eosma.optim.base import ARCHIVE_SIZE, MAX_ITER_PARAM, MAX_NFEV, TARGET, AlgorithmSpec
 
@@ -76,9 +78,10 @@ def _check_algorithm(spec: object) -> Algorithm:
                         "or an eosma.optim.ask_tell.AskTellAlgorithm (a Python optimizer), got "
                         f"{type(spec).__name__}")
     _check_name(spec.name)
-    if isinstance(spec, AlgorithmSpec) and not callable(spec.kernel):
-        raise TypeError(f"{spec.name}: kernel must be a (numba-compiled) function, got "
-                        f"{type(spec.kernel).__name__}")
+    if isinstance(spec, AlgorithmSpec) and not _compiled_kernel(spec.kernel):
+        raise TypeError(f"{spec.name}: kernel must be a compiled kernel (decorated with "
+                        f"eosma._jit.njit or numba.njit), got {_kind(spec.kernel)}; a Python "
+                        "optimizer goes in an eosma.optim.ask_tell.AskTellAlgorithm")
     try:  # every default (pop_size, max_iter, parameters) inside its domain
         spec.resolve(None, {})
     except (TypeError, ValueError) as exc:
@@ -87,13 +90,31 @@ def _check_algorithm(spec: object) -> Algorithm:
     return spec
 
 
+def _compiled_kernel(kernel: object) -> bool:
+    """Whether ``kernel`` is one of eosma's kernels or a numba dispatcher (numba is imported
+    already where a user made one)."""
+    if is_kernel(kernel):
+        return True
+    numba = sys.modules.get("numba")
+    if numba is None:
+        return False
+    from numba.core.dispatcher import Dispatcher
+
+    return isinstance(kernel, Dispatcher)
+
+
+def _kind(value: object) -> str:
+    if callable(value) and hasattr(value, "__code__"):
+        return f"the plain Python function {getattr(value, '__qualname__', value)!r}"
+    return type(value).__name__
+
+
 def register_algorithm(spec: Algorithm, *, replace: bool = False) -> None:
     """Add ``spec`` (an :class:`AlgorithmSpec` or an :class:`AskTellAlgorithm`) to the registry
     under ``spec.name``, for ``minimize``, ``minimize_multi``, ``solve_ik(method=...)``,
     ``pareto_ik`` and study specs. Built-in names (case-insensitive) are refused; a name
     already registered (or installed by an entry point) is replaced only with ``replace``."""
-    if not isinstance(replace, bool):
-        raise TypeError(f"replace must be True or False, got {replace!r}")
+    replace = flag(replace, "replace")
     spec = _check_algorithm(spec)
     with _lock:
         plugins = _discover()
@@ -152,8 +173,10 @@ def algorithm_names(*, multiobjective: bool | None = None, builtin: bool = False
     """Registered names (built-ins, then :func:`register_algorithm`'s and the entry points';
     with ``builtin``, eosma's own only), optionally only single- or only multi-objective
     ones."""
+    if multiobjective is not None:
+        multiobjective = flag(multiobjective, "multiobjective")
     kinds = {n: mo for n, (_, _, mo) in _TABLE.items()}
-    if not builtin:
+    if not flag(builtin, "builtin"):
         kinds.update({n: s.multiobjective for n, s in _extras().items()})
     return [n for n, mo in kinds.items() if multiobjective is None or mo == multiobjective]
 

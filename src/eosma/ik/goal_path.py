@@ -1,0 +1,78 @@
+"""EOSMA-LM on goals along a path: ``solve_path(robot, poses, q0=..., goals=[...])``.
+
+Each waypoint's goals (its pose's Pose or Position constraint, the shared or per-waypoint
+goals) get one more cost, a Displacement from the previous answer, and start from it
+(:func:`eosma.ik.goal_solver.track_goals`): the first exact solution, from there, walks down
+to the closest one the null space reaches, so a path whose goals leave freedom (a free roll,
+a box, a cone) uses it to stay near the previous joints. A waypoint reached only from another
+start (a jump), one not reached, and a joint step over ``max_step`` are each reported as a
+:class:`~eosma.ik.result.Discontinuity`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from eosma.ik import goal_solver as gs
+from eosma.ik._solver import FROM_X0, NOT_REACHED, STATUS, WITHIN
+from eosma.ik.goal_batch import tables
+from eosma.ik.goal_solve import _FROM, GLOBAL_STARTS, _budget
+from eosma.ik.hybrid import _MAX_STEP, NULL_GAIN, _check
+from eosma.ik.result import Discontinuity, PathResult
+from eosma.ik.starts import joint_rows, named, root_words
+from eosma.kinematics import Chain
+
+
+def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None,
+               max_step=None, max_failures=None) -> PathResult:
+    """See the module text; ``q0`` (n,) is where the path starts."""
+    t0 = time.perf_counter()
+    tol, max_failures, _ = _check(tol, max_failures, NULL_GAIN)
+    if q0 is None:
+        raise ValueError(f"q0 must be the {chain.dof} joint angles (rad) the path starts from, "
+                         "got None")
+    if max_step is not None:
+        max_step = float(_MAX_STEP.check(max_step, "max_step"))
+    start = joint_rows(chain, q0, "q0")[0]
+    count = None if poses is not None else len(goals)
+    table, labels, bad, cost = tables(chain, poses, goals, mode,
+                                      np.zeros((count or len(np.asarray(poses)), chain.dof)))
+    table = table.copy()  # writable: each waypoint's Displacement row is set in the kernel
+    k = table.shape[0]
+    root, seed_value = root_words(seed)
+    starts = 78 if max_failures is None else int(max_failures)
+    Q = np.full((k, chain.dof), np.nan)
+    S = np.zeros((k, gs.N_STATS))
+    E = np.zeros((k, table.shape[1], 2))
+    gs.track_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, tol, start,
+                   named(chain), root, _budget(starts, 1, GLOBAL_STARTS, 1), Q, S, E)
+    constraint = ~np.array(cost)
+    values = np.where(constraint[None, :], E.max(axis=2), E[:, :, 0])
+    ok_target = np.array([b is None for b in bad])
+    success = (values[:, constraint] <= tol).all(axis=1) & (S[:, WITHIN] == 1.0) & ok_target
+    steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
+    breaks = []
+    for i in range(k):
+        status = int(S[i, STATUS])
+        if not success[i]:
+            why = bad[i] or (f"{labels[int(np.argmax(np.where(constraint, values[i], -1)))]} "
+                             f"error not within {tol:g}")
+            breaks.append(Discontinuity(i, "not reached: " + why))
+        elif status != FROM_X0 and status != NOT_REACHED:
+            breaks.append(Discontinuity(i, f"reached only from a {_FROM[status]} start, off "
+                                           "the branch of the previous pose"))
+        elif max_step is not None and steps[i] > max_step:
+            breaks.append(Discontinuity(i, f"joint step {steps[i]:.3g} rad is over max_step "
+                                           f"{max_step:g}"))
+    position = [j for j, lab in enumerate(labels) if lab in ("Pose", "Position")]
+    return PathResult(
+        q=Q, success=success,
+        position_error=E[:, position, 0].max(axis=1) if position else np.full(k, np.nan),
+        rotation_error=E[:, 0, 1] if labels and labels[0] == "Pose" else np.full(k, np.nan),
+        steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0, mode="goals",
+        seed=seed_value,
+        settings={"method": "EOSMA-LM", "mode": "goals", "tol": tol, "max_failures": starts,
+                  "max_step": max_step, "goals": labels},
+        goals=labels[:-1], goal_values=values[:, :-1])
