@@ -115,12 +115,25 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
             copy_vec(q, pool[order[t]])
             cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
                                   errors)
-            stats[NFEV] += evals
+            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
             if cost < best:
                 best = cost
                 copy_vec(q_out, q)
                 status = pool_kind[order[t]]
     _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _polish(frames, jtypes, q, lb, ub, table, m, tol, errors):
+    """A walked solution holds to tol but, its last correction stopped at tol, only just: a
+    few LM steps towards 1e-3·tol take it well inside, where another FK of the same arm
+    (pinocchio's differs from eosma's by ~1e-11) reads it within tol too. Returns the steps
+    (q moves by about tol, the cost by less)."""
+    trial = q.copy()
+    worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, m, 1e-3 * tol, 10, errors)
+    if worst <= tol:
+        copy_vec(q, trial)
+    return it
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -188,7 +201,7 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
         if has_costs:
             cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
                                   errors)
-            stats[NFEV] += evals
+            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
         if found == 0 or cost < best:
             best = cost
             copy_vec(q_out, q)
