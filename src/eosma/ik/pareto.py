@@ -82,8 +82,10 @@ def _reference_point(ref) -> tuple[float, float]:
 
 def pareto_ik(
     robot: str | Chain,
-    target,
+    target=None,
     *,
+    costs=None,
+    goals=(),
     method: str = HYBRID,
     metric: str = "euler",
     seed: int | None = None,
@@ -106,8 +108,22 @@ def pareto_ik(
     polished points are merged into the archive by the same update rules (steps 1–5). Its
     ``nfev`` adds, per polished point, its start, each trial step and its final scoring
     (Jacobians are not counted); its ``time_s`` adds the polish.
+
+    With ``costs`` (two cost goals of :mod:`eosma.goals`, e.g. ``[goals.Manipulability(),
+    goals.Displacement(q_from)]``), the front trades them against each other over exact
+    solutions instead: the target's Pose or Position constraint and ``goals`` hold to 1e-9 at
+    every point (:mod:`eosma.ik.goal_front`; a :class:`~eosma.ik.goal_front.GoalFront`).
     """
     chain = get_robot(robot)
+    if costs is not None:
+        if method != HYBRID or params:
+            raise ValueError("a front of costs is EOSMA-LM's (goal solves); it takes seed, "
+                             "not method or an algorithm's parameters")
+        from eosma.ik.goal_front import pareto_goals  # loaded with goals
+
+        return pareto_goals(chain, target, costs, goals, seed=seed)  # type: ignore[return-value]
+    if target is None:
+        raise ValueError("pareto_ik needs a target pose (or costs= for a front of goals)")
     tgt = as_target(target)
     ref = None if ref is None else _reference_point(ref)
     problem = ik_problem(chain, tgt, mode="biobjective", metric=metric)

@@ -6,7 +6,7 @@ and its gradient); :mod:`eosma.objectives.goals.table` walks a table of them."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
@@ -62,6 +62,10 @@ class Goal:
 
     def _fill(self, row: np.ndarray, n: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Write the kind's numbers into ``row`` (FLAG and from P0, or VEC)."""
+
+    def weighted(self, weight: float) -> Goal:
+        """This goal with another weight."""
+        return replace(self, weight=weight)  # type: ignore[call-arg]
 
     @property
     def label(self) -> str:

@@ -61,6 +61,9 @@ class Displacement(Posture):
     def __init__(self, q_from, weights=None, weight: float = 1.0) -> None:
         super().__init__(q_from, weights, weight)
 
+    def weighted(self, weight: float) -> Displacement:
+        return Displacement(self.q, self.weights, weight)
+
     @property
     def q_from(self) -> np.ndarray:
         return np.asarray(self.q)

@@ -1,0 +1,124 @@
+"""A Pareto front of exact IK solutions: two costs traded against each other while every
+constraint holds to ``tol`` (``pareto_ik(robot, target, costs=[c1, c2], goals=[...])``).
+
+Each point of the front is an EOSMA-LM goal solve of the constraints with the scalarised
+cost w·c1/s1 + (1 − w)·c2/s2, for ``points`` weights w spread over [0, 1]; s_k is cost k's
+spread between the two ends of the front (each cost alone, the best of many exact
+solutions), so that the weights spread the points whatever the costs' units. The points come
+two ways: each weight solved afresh (all of them in one parallel batch,
+:mod:`eosma.ik.goal_batch`), and each weight walked from the previous weight's answer, from
+either end (a continuation along a self-motion branch, which a fresh solve would leave for
+another branch). Every answer meets the constraints to ``tol`` or is left out; the front keeps
+the non-dominated ones, of near-equal points (within 1e-9 relative) the first. A weighted sum
+finds the front's convex part; its concave stretches (if any) have no point.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from eosma.ik import goal_solve
+from eosma.ik.goal_batch import solve_batch
+from eosma.kinematics import Chain
+from eosma.objectives import goals as kinds
+
+POINTS = 24
+
+
+@dataclass
+class GoalFront:
+    """The non-dominated exact solutions, by the first cost's value (each cost's value in its
+    own sense: ``senses``)."""
+
+    q: np.ndarray  # (K, n)
+    F: np.ndarray  # (K, 2) the two costs' values
+    costs: list[str]
+    senses: list[str]
+    weights: np.ndarray  # (K,) the w of each point
+    time_s: float
+    seed: int | None
+    settings: dict[str, Any]
+
+    def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
+        q = np.rad2deg(self.q) if angle_unit == "deg" else self.q
+        return {"front": [{"q": [float(v) for v in qi], "costs": [float(v) for v in f],
+                           "weight": float(w)}
+                          for qi, f, w in zip(q, self.F, self.weights, strict=True)],
+                "costs": self.costs, "senses": self.senses, "time_s": self.time_s,
+                "seed": self.seed, "angle_unit": angle_unit}
+
+
+def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
+                 points: int = POINTS, mode=None) -> GoalFront:
+    """See the module text."""
+    t0 = time.perf_counter()
+    pair = kinds.check_goals(costs)
+    if len(pair) != 2 or not all(c.is_cost for c in pair):
+        raise ValueError("costs must be two cost goals (Posture, Displacement, LimitMargin, "
+                         "Manipulability), e.g. [goals.Manipulability(), "
+                         "goals.Displacement(q_from)]")
+    constraints = kinds.check_goals(goals)
+    if any(g.is_cost for g in constraints):
+        raise ValueError("pareto_ik's goals are its constraints; give the costs as costs=")
+    if not isinstance(points, int) or isinstance(points, bool) or points < 2:
+        raise ValueError(f"points must be an integer ≥ 2, got {points!r}")
+    targets = None if target is None else [target]
+    ends = solve_batch(chain, targets * 2 if targets else None,
+                       [[*constraints, pair[0], pair[1].weighted(1e-12)],
+                        [*constraints, pair[0].weighted(1e-12), pair[1]]], seed=seed, tol=tol,
+                       mode=mode)
+    if not ends.success.all():
+        raise ValueError(f"no exact solution of the constraints: {ends.reason[0]}")
+    sign = np.array([-1.0 if c.sense == "max" else 1.0 for c in pair])
+    end_values = _values(ends)
+    spread = np.abs(end_values[0, -2:] - end_values[1, -2:])
+    spread = np.where(spread > 0, spread, 1.0)
+    w = np.linspace(0.0, 1.0, points)
+    rows = [[*constraints, pair[0].weighted(max(wi, 1e-12) / spread[0]),
+             pair[1].weighted(max(1.0 - wi, 1e-12) / spread[1])] for wi in w]
+    res = solve_batch(chain, targets * points if targets else None, rows, seed=seed, tol=tol,
+                      mode=mode)
+    found_q, found_f, found_w = ([res.q[res.success]], [_values(res)[res.success][:, -2:]],
+                                 [w[res.success]])
+    for end, order in ((0, range(points)), (1, range(points - 1, -1, -1))):
+        prev = ends.q[1 - end]  # the end where c2 (w = 0) or c1 (w = 1) is least
+        for i in order:
+            walk = goal_solve.solve(chain, target, rows[i], mode=mode, seed=seed,
+                                    tol=res.settings["tol"], x0=prev, q_ref=None, starts=1,
+                                    exact=1)
+            if walk.success and walk.goals is not None:
+                prev = walk.q
+                found_q.append(walk.q[None])
+                found_f.append(np.array([[walk.goals[-2].value, walk.goals[-1].value]]))
+                found_w.append(np.array([w[i]]))
+    Q, F, W = np.vstack(found_q), np.vstack(found_f), np.concatenate(found_w)
+    keep = _non_dominated(F * sign)
+    idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
+    return GoalFront(q=Q[idx], F=F[idx], costs=[c.label for c in pair],
+                     senses=[c.sense for c in pair], weights=W[idx],
+                     time_s=time.perf_counter() - t0, seed=res.seed,
+                     settings={"points": points, "tol": res.settings["tol"],
+                               "constraints": [g.label for g in constraints]})
+
+
+def _values(res) -> np.ndarray:
+    """A goal batch's (M, G) goal values."""
+    assert res.goal_values is not None  # a goal batch has them
+    return res.goal_values
+
+
+def _non_dominated(F: np.ndarray) -> np.ndarray:
+    """Which rows of F (minimised) no other row dominates; of near-equal rows (within 1e-9
+    of each column's scale) the first."""
+    keep = np.ones(F.shape[0], dtype=bool)
+    eps = 1e-9 * np.maximum(np.abs(F).max(axis=0), 1e-300)
+    for i in range(F.shape[0]):
+        better = np.all(F[i] + eps >= F, axis=1) & np.any(F[i] - eps > F, axis=1)
+        same = np.all(np.abs(F - F[i]) <= eps, axis=1)
+        same[i:] = False
+        keep[i] = not (better.any() or same.any())
+    return keep
