@@ -16,6 +16,8 @@ targets are the FK of uniform random joints inside the limits (child 0 of
   exact solutions from random starts (``MULTISTART-LM`` with other seeds); TRAC-IK Manip1
   (manipulability) and Distance (its distance mode is closeness to the seed, so it is given
   the mid-range joints as seed; scored by LimitMargin) at eps 1e-9 and 5 ms, scored alike.
+  "At least the best" allows 1e-9 relative: a walk's answer holds the constraints to 1e-9,
+  which moves a flat optimum's value by about that much.
 
 Run (from the repository root, in the venv of :mod:`_peers` with ``pin`` added)::
 
@@ -151,7 +153,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
                                              seed=10**6 + n_random * i + j)
                                     for j in range(n_random)) if r.success]
             best = max(value(chain, q) for q in others)
-            wins += good and value(chain, res.q) >= best - 1e-12
+            wins += good and value(chain, res.q) >= best * (1 - 1e-9)
             ratios.append(value(chain, res.q) / best if best > 0 else np.nan)
             q_seed = seed_q if seed_q is not None else chain.random_q(rng)
             t0 = time.perf_counter()
@@ -165,6 +167,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
         tv, to = np.array(trac["values"]), np.array(trac["ours"])
         row = {"robot": name, "cost": label, "success": ok / m, "beats_random": wins / m,
                "median_ratio_to_best_random": float(np.nanmedian(ratios)),
+               "worst_ratio_to_best_random": float(np.nanmin(ratios)),
                "median_ms": 1e3 * float(np.median(times)),
                "p95_ms": 1e3 * float(np.percentile(times, 95)),
                "tracik_mode": tracik_mode, "tracik_success": trac["ok"] / m,
@@ -172,7 +175,8 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
                "eosma_over_tracik_value": float(np.median(to / tv)) if tv.size else None}
         out.append(row)
         print(f"{name:9s} {label:15s} success {ok}/{m}, ≥ best of {n_random} random exact "
-              f"{wins}/{m} (median ratio {row['median_ratio_to_best_random']:.3f}), "
+              f"{wins}/{m} (ratio median {row['median_ratio_to_best_random']:.3f}, worst "
+              f"{row['worst_ratio_to_best_random']:.3f}), "
               f"{stats(times)} | TRAC-IK {tracik_mode}: {trac['ok']}/{m} at 1e-9, "
               f"{stats(trac['times'])}, eosma/TRAC-IK value (where both exact) "
               f"{row['eosma_over_tracik_value']}", flush=True)

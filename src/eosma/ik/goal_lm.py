@@ -16,7 +16,7 @@ from eosma.objectives.goals.table import constraint_rows, cost_terms
 
 _LAMBDA0 = 1e-2
 _LAMBDA_MAX = 1e6
-_STEP0, _STEP_MAX, _STEP_MIN = 0.1, 0.5, 1e-7  # descent steps, rad
+_STEP0, _STEP_MAX, _STEP_MIN = 0.1, 0.5, 1e-9  # descent steps, rad
 _CORRECTION_STEPS = 20
 
 
@@ -111,7 +111,7 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
     holds to ``tol``: each trial moves ``step`` rad along −(I − J⁺J)·∇c (the cost gradient
     with the constraint rows' part taken out, joints at a limit held), then LM corrects it
     back to ``tol``; it is kept when it holds and costs less (the step doubles, at most
-    0.5 rad), else the step halves. Stops below 1e-7 rad or after ``max_steps`` trials. With
+    0.5 rad), else the step halves. Stops below 1e-9 rad or after ``max_steps`` trials. With
     a LimitMargin, whose smooth stand-in sharpens, two more walks at 10× and 100× the
     sharpness go on from there. Returns (the true cost, FK evaluations)."""
     n = q.shape[0]

@@ -43,7 +43,7 @@ from eosma.objectives.goals.table import goal_values
 NAME = "EOSMA-LM"
 STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
 EXACT_SOLUTIONS = 32  # with costs: exact solutions collected
-DESCENDED = 4  # of which the least costly walk down the costs
+DESCENDED = 16  # of which the least costly walk down the costs (the best 2 to the end)
 LM_STEPS = 30
 DESCENT_STEPS = 100
 GLOBAL_STARTS = 20  # EOSMA runs when no start reached the constraints (EOSMA-LM's budget)

@@ -8,8 +8,9 @@ random starts; :func:`eosma.ik._solver.attempt_stream` gives attempt a its strea
 target's answer depends only on the seed, the goals and its index). Without costs the first
 start whose constraints all reach ``tol`` ends the search. With costs the search goes on until
 ``budget[B_EXACT]`` exact solutions are in hand (or the starts run out); the
-``budget[B_DESCENDED]`` least costly of them walk down the costs (:func:`descend`), and the
-least costly walk is returned. An LM start is cheap beside a walk, and exact solutions land
+``budget[B_DESCENDED]`` least costly of them walk a short way down the costs
+(:func:`~eosma.ik.goal_lm.descend`), the two best of those walk on to the end, and the least
+costly is returned. An LM start is cheap beside a walk, and exact solutions land
 on the self-motion branches with unequal odds, so many starts find the best branch more often
 than many walks.
 """
@@ -52,6 +53,7 @@ N_STATS = 9
 B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED, B_GLOBAL, B_POP, B_ITERS, B_LONG_STEPS \
     = range(9)
 N_BUDGET = 9
+FINALISTS = 2  # walks that go on to the end
 
 @njit(cache=True, error_model="numpy")
 def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, root, index,
@@ -109,18 +111,40 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
         if found == pool.shape[0]:
             break
     if found > 0 and has_costs:
-        order = stable_argsort(pool_cost[:found])
-        best = np.inf
-        for t in range(min(found, budget[B_DESCENDED])):
-            copy_vec(q, pool[order[t]])
-            cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
-                                  errors)
-            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
-            if cost < best:
-                best = cost
-                copy_vec(q_out, q)
-                status = pool_kind[order[t]]
+        status = _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost,
+                            pool_kind, found, q_out, stats, errors)
     _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, pool_kind,
+               found, q_out, stats, errors):
+    """The walks of the exact solutions in ``pool``: the ``budget[B_DESCENDED]`` least costly
+    walk a quarter of ``budget[B_DESCENT]`` steps each, then the :data:`FINALISTS` best of
+    those walk on for ``budget[B_DESCENT]`` more and are polished; the least costly goes to
+    q_out. Returns its start's kind."""
+    walked = min(found, budget[B_DESCENDED])
+    order = stable_argsort(pool_cost[:found])
+    W = np.empty((walked, q_out.shape[0]))
+    c = np.empty(walked)
+    for t in range(walked):
+        copy_vec(W[t], pool[order[t]])
+        c[t], evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol,
+                              max(budget[B_DESCENT] // 4, 1), errors)
+        stats[NFEV] += evals
+    best = np.inf
+    status = NOT_REACHED
+    ranked = stable_argsort(c)
+    for u in range(min(walked, FINALISTS)):
+        t = ranked[u]
+        cost, evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol, budget[B_DESCENT],
+                              errors)
+        stats[NFEV] += evals + _polish(frames, jtypes, W[t], lb, ub, table, m, tol, errors)
+        if cost < best:
+            best = cost
+            copy_vec(q_out, W[t])
+            status = pool_kind[order[t]]
+    return status
 
 
 @njit(cache=True, error_model="numpy", inline="always")
