@@ -29,7 +29,8 @@ FIRST_SOLVE = (
 
 def test_every_entry_names_an_eosma_kernel_and_numba_types():
     table = precompile.helper_signatures()
-    assert set(table) == {*algorithm_names(builtin=True), HYBRID}, \
+    assert precompile.recorded_methods() == [HYBRID, *algorithm_names(builtin=True)]
+    assert set(table) == set(precompile.recorded_methods()), \
         "run python -m eosma.precompile --record after adding or renaming an algorithm"
     for entries in table.values():
         assert entries and len(set(entries)) == len(entries)

@@ -11,6 +11,7 @@ from eosma.ik import (  # noqa: E402
     IKBatchResult,
     IKResult,
     PathResult,
+    register_ik_method,
     solve_ik,
     solve_ik_batch,
     solve_path,
@@ -29,8 +30,8 @@ from eosma.optim import (  # noqa: E402
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
            "Pose", "Problem", "algorithm_names", "get_robot", "goals", "minimize",
-           "minimize_multi", "pareto_ik", "register_algorithm", "robot_names", "solve_ik",
-           "solve_ik_batch", "solve_path", "straight_line"]
+           "minimize_multi", "pareto_ik", "register_algorithm", "register_ik_method",
+           "robot_names", "solve_ik", "solve_ik_batch", "solve_path", "straight_line"]
 
 
 def __getattr__(name: str):

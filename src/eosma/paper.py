@@ -11,6 +11,9 @@ SCENARIO_TARGETS = 100  # random targets per scenario, one run each
 # runs have failed
 SUCCESS_THRESHOLD = 1e-6
 MAX_FAILURES = 10
+# Eq. 31's weight w of the joint displacement from q_ref, as in the paper's simulation (θ1 →
+# P2-sim): what a paper method adds to a q_ref (eosma.ik.methods, the command line)
+Q_REF_PENALTY = 1e-15
 
 # the multi-objective study (Table 8): N = 100, 1000 iterations, archive 100, 20 runs
 MO_BUDGET = (100, 1000)

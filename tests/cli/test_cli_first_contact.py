@@ -75,7 +75,7 @@ def test_rpy_and_euler_give_the_same_rotation(capsys):
         assert np.abs(T - answers[0]).max() < 1e-8
 
 
-def test_q_ref_that_reaches_the_pose_comes_back(capsys):
+def test_q_ref_that_reaches_the_pose_comes_back(capsys, monkeypatch):
     chain = get_robot("iiwa14")
     q = chain.random_q(np.random.default_rng(8))
     code, out, _ = run(capsys, "fk", "--robot", "iiwa14", "--q", *q, "--json")
@@ -83,8 +83,19 @@ def test_q_ref_that_reaches_the_pose_comes_back(capsys):
     code, out, err = run(capsys, *argv, "--q-ref", *q, "--json")
     assert code == 0, err
     assert np.abs(np.array(json.loads(out)["q"]) - q).max() < 1e-6
-    code, _, err = run(capsys, *argv, "--q-ref", *q, "--method", "DE")
-    assert code == 2 and "--q-ref" in err
+    # a paper method takes --q-ref with Eq. 31's penalty (its q_ref_keywords)
+    import eosma.ik
+
+    given = {}
+
+    def solve(*args, **keywords):
+        given.update(keywords)
+        raise KeyboardInterrupt  # stop there: exit 130
+
+    monkeypatch.setattr(eosma.ik, "solve_ik", solve)
+    code, _, err = run(capsys, *argv, "--q-ref", *q, "--method", "de")
+    assert code == 130 and given["method"] == "DE" and given["penalty"] == 1e-15, err
+    assert np.array_equal(given["q_ref"], q) and "x0" not in given
 
 
 def test_errors_come_before_any_output_and_name_cli_options(capsys, tmp_path):

@@ -337,3 +337,25 @@ def test_within_limits_takes_a_number_as_its_slack(robot):
             chain.within_limits(q, bad)
     with pytest.raises(ValueError, match=r"tol must be in \[0, ∞\)"):
         chain.within_limits(q, -0.1)
+
+
+def test_the_rescue_rounds_reach_rows_the_budget_left_and_change_nothing_else(monkeypatch):
+    """With one start per target many random poses fail; the rescue rounds (other streams,
+    long LM runs) reach some of them, leave every row the budget reached as it was, skip
+    targets beyond reach, and repeat exactly."""
+    from eosma.ik import hybrid
+
+    arm = get_robot("paper7dof")
+    T = arm.fk(arm.random_q(np.random.default_rng(31), 120))
+    T[5, :3, 3] = [3.0, 0.0, 0.0]  # beyond reach
+    with_rescue = solve_ik_batch(arm, T, seed=4, max_failures=1)
+    again = solve_ik_batch(arm, T, seed=4, max_failures=1)
+    monkeypatch.setattr(hybrid, "RESCUE_ROUNDS", 0)
+    without = solve_ik_batch(arm, T, seed=4, max_failures=1)
+    assert np.array_equal(with_rescue.q, again.q)
+    assert with_rescue.success.sum() > without.success.sum()
+    kept = without.success
+    assert np.array_equal(with_rescue.q[kept], without.q[kept])
+    assert with_rescue.attempts[5] == without.attempts[5]  # beyond reach: no rescue
+    rescued = with_rescue.success & ~without.success
+    assert (with_rescue.attempts[rescued] > without.attempts[rescued]).all()

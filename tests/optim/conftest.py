@@ -15,4 +15,5 @@ def clean_registry(monkeypatch):
                         else dict(registry._plugins))
     monkeypatch.setattr(registry, "_plugin_errors", dict(registry._plugin_errors))
     monkeypatch.setattr(methods, "_paper_methods", dict(methods._paper_methods))
+    monkeypatch.setattr(methods, "_registered", dict(methods._registered))
     RECORDERS.clear()

@@ -27,7 +27,6 @@ from eosma.optim import (
     minimize,
     minimize_multi,
     register_algorithm,
-    registry,
 )
 from tests.optim.plugin_support import (
     POSITION,
@@ -154,8 +153,19 @@ def test_names_of_builtins_and_replacement():
         eosma.solve_ik("paper7dof", POSITION, method="mine", seed=0, radius=0.5)
 
 
-def test_reserved_names_are_the_ik_methods():
-    assert (*methods.OWN_METHODS, HYBRID) == registry._RESERVED
+def test_no_algorithm_takes_an_ik_methods_name():
+    """eosma's own IK methods (the Pareto front's MOEOSMA-LM included) and registered ones:
+    the IK registry's check, which the optimizer registry runs without knowing IK methods."""
+    own = [n for n in methods.ik_method_names(multiobjective=None, builtin=True)
+           if n not in algorithm_names()]
+    assert own == [*methods.OWN_METHODS, HYBRID]
+    for name in own:
+        with pytest.raises(ValueError, match="built-in method of eosma"):
+            register_algorithm(compiled_spec(name.lower()))
+    methods.register_ik_method(methods.IKMethod(name="Mine-IK", solve=methods.HYBRID.solve))
+    with pytest.raises(ValueError, match="MINE-IK is the name of an IK method"):
+        register_algorithm(compiled_spec("MINE-IK"))
+    assert "MINE-IK" not in algorithm_names()
 
 
 def test_bad_registrations():
@@ -213,12 +223,14 @@ def test_report_marks_ask_tell_times_only():
 def test_guide_code_blocks_run(capsys):
     text = (ROOT / "docs" / "extending.md").read_text(encoding="utf-8")
     blocks = re.findall(r"^```python\n(.*?)^```", text, re.S | re.M)
-    assert len(blocks) == 2 and all(len(b.splitlines()) > 15 for b in blocks)
+    assert len(blocks) == 3 and all(len(b.splitlines()) > 15 for b in blocks)
     namespace: dict = {}
     for block in blocks:
         exec(compile(block, "docs/extending.md", "exec"), namespace)
-    sphere_f, ik_line = capsys.readouterr().out.splitlines()
+    sphere_f, ik_line, method_line = capsys.readouterr().out.splitlines()
     assert float(sphere_f) < 1.0 and ik_line.startswith("True")
+    assert method_line == "True RACE-LM True"
+    assert methods.get_ik_method("race-lm").capabilities == {"starts", "batch"}
     assert {"GAUSS-RS", "ES-1+1"} <= set(algorithm_names())
     assert not get_algorithm("es-1+1").compiled and get_algorithm("gauss-rs").compiled
     toml = re.search(r"```toml\n(.*?)```", text, re.S).group(1)

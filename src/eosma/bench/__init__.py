@@ -5,6 +5,6 @@ Modules, one job each: ``spec`` (experiment specs), ``targets`` (random or loade
 ``seeds`` (seed streams), ``worker`` (tasks in a worker process), ``executors`` (local
 processes or Dask) with ``dask_plugin`` (warm-up on Dask workers), ``runner`` (the run loop),
 ``store`` (SQLite), ``stats`` (Tables 5/7/8 rows and tests), ``figures``, ``report`` and
-``mo_report`` (report files), ``paper_tables`` (the paper's numbers), ``cli``. Nothing heavy is
-imported here, so ``eosma`` starts fast.
+``mo_report`` (report files), ``paper_tables`` (the paper's numbers); the commands are
+:mod:`eosma.cli.bench`. Nothing heavy is imported here, so ``eosma`` starts fast.
 """

@@ -24,7 +24,7 @@ NATIVE, PORTABLE = "native", "portable"
 #: the source hash so that changing them does not block a resume; a name ending in ``/`` is a
 #: folder (every module in it).
 PRESENTATION = frozenset({
-    "cli/", "progress.py", "bench/cli.py", "bench/report.py", "bench/mo_report.py",
+    "cli/", "progress.py", "bench/report.py", "bench/mo_report.py",
     "bench/figures.py", "bench/paper_tables.py", "bench/stats.py", "bench/compare.py",
     "bench/report_format.py"})
 _LABELS = {"eosma": "eosma", "source": "source", "python": "Python", "numpy": "NumPy",

@@ -7,37 +7,38 @@ from typing import Any
 
 from eosma.bench.errors import SpecError
 from eosma.bench.spec import ExperimentSpec
+from eosma.ik.method_record import IKMethod
 
 
 def resolve_algorithms(spec: ExperimentSpec) -> dict[str, Any]:
-    """Label → loaded :class:`~eosma.optim.base.AlgorithmSpec` (or, for eosma's own IK methods
-    EOSMA-LM and MULTISTART-LM, the :class:`~eosma.ik.methods.IKMethod`), after checking that
-    each module loads, each
+    """Label → loaded :class:`~eosma.optim.base.AlgorithmSpec` of the algorithm each entry's IK
+    method runs (or, for a method that runs none, such as eosma's EOSMA-LM and MULTISTART-LM,
+    the :class:`~eosma.ik.methods.IKMethod`), after checking that each module loads, each
     parameter override names a parameter of its algorithm and lies in its domain, and the
     population is large enough for it."""
-    from eosma.ik.methods import OWN_METHODS
-    from eosma.ik.pareto import HYBRID, HYBRID_BASE
+    from eosma.ik.methods import get_ik_method
     from eosma.optim import get_algorithm
     from eosma.optim.base import ARCHIVE_SIZE
 
     loaded: dict[str, Any] = {}
     for entry in spec.algorithms:
-        own = not spec.multiobjective and entry.method.upper() in OWN_METHODS
-        if own:  # eosma's own IK methods: no algorithm parameters
-            method = OWN_METHODS[entry.method.upper()]
-            if entry.params:
-                raise SpecError(f"{entry.label}: {method.name} takes no parameter overrides")
-            if spec.metric != "geodesic" and spec.mode == "pose":
-                raise SpecError(f"{entry.label}: {method.name} refines the geodesic rotation "
-                                f"error; give the spec metric = \"geodesic\"")
-            loaded[entry.label] = method
-            continue
-        hybrid = spec.multiobjective and entry.method.upper() == HYBRID
         try:
-            algo = get_algorithm(HYBRID_BASE if hybrid else entry.method)
+            method = get_ik_method(entry.method, multiobjective=spec.multiobjective)
+            algo = None if method.algorithm is None else get_algorithm(method.algorithm)
         except ImportError as exc:
             raise SpecError(f"algorithm {entry.method} is registered but cannot be loaded "
                             f"({exc}); leave it out with --algorithms") from None
+        except ValueError as exc:
+            raise SpecError(f"{entry.label}: {exc}") from None
+        if algo is None:  # no algorithm parameters
+            if entry.params:
+                raise SpecError(f"{entry.label}: {method.name} takes no parameter overrides")
+            if spec.mode == "pose" and spec.metric not in method.metrics:
+                raise SpecError(f"{entry.label}: {method.name} refines the "
+                                f"{' or '.join(method.metrics)} rotation error; give the spec "
+                                f"metric = \"{method.metrics[0]}\"")
+            loaded[entry.label] = method
+            continue
         unknown = sorted(set(entry.params) - set(algo.params))
         if unknown:
             raise SpecError(f"{entry.label}: {algo.name} has no parameter "
@@ -70,6 +71,8 @@ def resolved_params(spec: ExperimentSpec) -> dict[str, dict[str, Any]]:
     if not spec.multiobjective:
         return out
     for entry, algo in zip(spec.algorithms, resolve_algorithms(spec).values(), strict=True):
+        if isinstance(algo, IKMethod):  # a method that runs no algorithm: its own settings
+            continue
         settings = algo.resolve(None, {"pop_size": spec.pop_size, "max_iter": spec.max_iter,
                                        **entry.params})
         out[entry.label] = {"preset": None, **settings, "archive_size": spec.archive_size}

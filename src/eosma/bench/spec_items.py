@@ -46,15 +46,12 @@ def check_keys(data: Mapping[str, Any], allowed: Sequence[str], where: str) -> N
 
 
 def canonical_algorithm(name: Any, multiobjective: bool = False) -> str:
-    """The registry's spelling of a single-objective IK method (eosma's EOSMA-LM or an
-    algorithm of the registry) or, with ``multiobjective``, a multi-objective algorithm
-    (eosma's MOEOSMA-LM included), or a :class:`SpecError`."""
+    """The registry's spelling of a single-objective IK method (eosma's EOSMA-LM, one of
+    ``register_ik_method`` or an algorithm of the registry) or, with ``multiobjective``, a
+    multi-objective one (eosma's MOEOSMA-LM included), or a :class:`SpecError`."""
     from eosma.ik.methods import ik_method_names
-    from eosma.ik.pareto import HYBRID
-    from eosma.optim import algorithm_names
 
-    names = ([*algorithm_names(multiobjective=True), HYBRID] if multiobjective
-             else ik_method_names())
+    names = ik_method_names(multiobjective=bool(multiobjective))
     if not isinstance(name, str):
         raise SpecError(f"algorithm name must be a string, got {name!r}")
     found = {n.upper(): n for n in names}.get(name.upper())

@@ -6,10 +6,9 @@ so nothing is counted twice), ``fronts`` (the same for bi-objective tasks: hyper
 final archive's objective vectors ``F`` (K, 2) and joint vectors ``q`` (K, n) as little-endian
 float64 blobs, row-major) and ``sessions`` (one row per ``bench run``: executor, slots, timings,
 status, the process (pid, host) and its code fingerprint). A store holds one experiment, so
-only one of ``results`` / ``fronts`` has rows.
-Rows are committed per batch as they come back, so a crash or Ctrl-C loses no finished task,
-and a rerun skips them. With WAL and ``synchronous=NORMAL`` a commit survives the process
-dying at any moment (not a power cut right after it).
+only one of ``results`` / ``fronts`` has rows. Rows are committed per batch as they come back, so a
+crash or Ctrl-C loses no finished task, and a rerun skips them. With WAL and ``synchronous=NORMAL``
+a commit survives the process dying at any moment (not a power cut right after it).
 
 A writer holds the folder's lock (:class:`eosma.bench.lifetime.FolderLock`) while the store is
 open, so a second ``bench run`` into the folder is refused. A session still marked "running"

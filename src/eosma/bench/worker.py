@@ -76,13 +76,11 @@ def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
     pose = chain.fk(0.5 * (chain.lower + chain.upper))
     with compiled_only():
         if settings.mode == MULTIOBJECTIVE:
-            from eosma.ik.pareto import pareto_ik
-
             assert settings.archive_size is not None  # bi-objective settings carry one
             for method in methods:
-                pareto_ik(chain, pose, method=method, metric=settings.metric, seed=0,
-                          ref=settings.ref, pop_size=settings.pop_size, max_iter=1,
-                          archive_size=settings.archive_size)
+                get_ik_method(method, multiobjective=True).solve(
+                    chain, pose, metric=settings.metric, seed=0, ref=settings.ref,
+                    pop_size=settings.pop_size, max_iter=1, archive_size=settings.archive_size)
             return
         target = pose[:3, 3] if settings.mode == "position" else pose
         for method in methods:
@@ -168,18 +166,17 @@ def _jsonable(settings: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_pareto_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
-    """One bi-objective task: a ``pareto_ik`` run seeded with the int of the task's stream;
-    its final archive (front ``F``: position error m, orientation error rad; joints ``q``),
-    hypervolume at the spec's reference point, evaluations and kernel time."""
-    from eosma.ik.pareto import pareto_ik
-
+    """One bi-objective task: a ``pareto_ik`` run (the method's solve) seeded with the int of
+    the task's stream; its final archive (front ``F``: position error m, orientation error
+    rad; joints ``q``), hypervolume at the spec's reference point, evaluations and kernel
+    time."""
     seed = int_seed(task_seed(settings.seed, task.label, task.target_index, task.run))
     assert settings.archive_size is not None  # bi-objective settings carry one
+    solve = get_ik_method(task.method, multiobjective=True).solve
     t0 = time.perf_counter()
-    res = pareto_ik(settings.chain(), task.target, method=task.method,
-                    metric=settings.metric, seed=seed, ref=settings.ref,
-                    pop_size=settings.pop_size, max_iter=settings.max_iter,
-                    archive_size=settings.archive_size, **dict(task.params))
+    res = solve(settings.chain(), task.target, metric=settings.metric, seed=seed,
+                ref=settings.ref, pop_size=settings.pop_size, max_iter=settings.max_iter,
+                archive_size=settings.archive_size, **dict(task.params))
     task_time = time.perf_counter() - t0
     assert res.hypervolume is not None  # bi-objective settings carry the reference point
     return {

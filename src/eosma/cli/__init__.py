@@ -5,8 +5,9 @@ is still printed or written), 2 for bad input.
 One module a job: :mod:`~eosma.cli.parser` the argument parser, :mod:`~eosma.cli.io` the edge
 checks every command shares, :mod:`~eosma.cli.common` units, robot and target options,
 :mod:`~eosma.cli.rows` row files, and the commands in :mod:`~eosma.cli.solve` (robots, fk,
-solve), :mod:`~eosma.cli.motion` (simulate, path), :mod:`~eosma.cli.pareto` and
-:mod:`~eosma.cli.demo` (demo, warmup). Light at import: the solvers, SciPy and matplotlib load
+solve), :mod:`~eosma.cli.motion` (simulate, path), :mod:`~eosma.cli.pareto`,
+:mod:`~eosma.cli.demo` (demo, warmup) and :mod:`~eosma.cli.bench` (bench run, report,
+compare). Light at import: the solvers, SciPy and matplotlib load
 only when a command runs."""
 
 from __future__ import annotations

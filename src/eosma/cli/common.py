@@ -5,6 +5,7 @@ unit-mistake checks, one result printed, and figures saved."""
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -82,6 +83,41 @@ def start_joints(args: argparse.Namespace, chain) -> dict[str, np.ndarray]:
     return {name: joint_values(values, option, chain, args.angle_unit)
             for name, option, values in (("q_ref", "--q-ref", args.q_ref),
                                          ("x0", "--x0", args.x0)) if values is not None}
+
+
+def ik_method(name: str, multiobjective: bool | None = False):
+    """The IK method ``name`` (:func:`eosma.ik.get_ik_method`), or an InputError."""
+    from eosma.ik import get_ik_method
+
+    try:
+        return get_ik_method(name, multiobjective=multiobjective)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+
+
+def refuse_without(method, capability: str, message: str) -> None:
+    """An InputError when ``method`` lacks ``capability``: ``message`` with ``{methods}``, the
+    methods that have it (``A or B``), and ``{method}``, its name."""
+    if capability in method.capabilities:
+        return
+    from eosma.ik import ik_method_names
+
+    names = ik_method_names(multiobjective=None, capability=capability)
+    listed = (" or ".join(names) if len(names) <= 3
+              else f"{', '.join(names[:3])}, … ({len(names)} methods)")
+    raise InputError(message.format(methods=listed, method=method.name))
+
+
+def method_starts(args: argparse.Namespace, chain, method) -> dict[str, Any]:
+    """``q_ref`` and ``x0`` of ``--q-ref`` and ``--x0`` for ``method``, with what it adds to a
+    ``q_ref`` (the paper's rule: Eq. 31's penalty), or an InputError for a method without the
+    ``starts`` capability."""
+    starts = start_joints(args, chain)
+    if not starts:
+        return {}
+    refuse_without(method, "starts", "--q-ref and --x0 go with --method {methods}, not "
+                                      "--method {method} (which takes no starts)")
+    return {**starts, **(method.q_ref_keywords if "q_ref" in starts else {})}
 
 
 def check_eq26(angles: np.ndarray, what: str) -> None:

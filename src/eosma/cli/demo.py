@@ -7,6 +7,8 @@ import argparse
 
 import numpy as np
 
+from eosma.paper import Q_REF_PENALTY
+
 # The paper's simulation case ("Simulation and test", Table 9)
 DEMO_START_DEG = (45.0, 0.0, 45.0, 0.0, 45.0, 0.0, 0.0)
 DEMO_TARGET = (0.50, -0.75, 0.75, 0.0, 0.0, 0.0)  # P2-sim (the simulation's P2), m and rad
@@ -60,7 +62,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     print("  (a first run compiles the paper's EOSMA, 7–10 s on 2 cores; later runs load it)",
           flush=True)
     runs = [("EOSMA", solve_ik(chain, DEMO_TARGET, mode="pose", method="EOSMA", metric="euler",
-                               seed=args.seed, penalty=1e-15, q_ref=start)),
+                               seed=args.seed, penalty=Q_REF_PENALTY, q_ref=start)),
             ("EOSMA-LM", solve_ik(chain, _demo_matrix(), mode="pose", seed=args.seed,
                                   q_ref=start))]
     print()

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eosma.cli.common import LENGTH_UNITS, joint_values
+from eosma.cli.common import LENGTH_UNITS, joint_values, refuse_without
 from eosma.cli.io import InputError, distances, read_json, read_text
 
 # The goal options (argparse dests), in the order the help lists them
@@ -44,14 +44,15 @@ def has_target(args: argparse.Namespace) -> bool:
     return any(getattr(args, o, None) is not None for o in _TARGET_OPTIONS)
 
 
-def check_goal_options(args: argparse.Namespace, given: list[str]) -> None:
-    """What goes with the goal options, before any file is read."""
-    if args.method.upper() != "EOSMA-LM":
-        raise InputError(f"{given[0]} goes with --method EOSMA-LM (the default) only: goals are "
-                         f"solved by EOSMA-LM, not --method {args.method}; drop --method")
-    if args.metric == "euler":
-        raise InputError(f"{given[0]} solves with EOSMA-LM, which uses the geodesic rotation "
-                         "error; drop --metric euler")
+def check_goal_options(args: argparse.Namespace, given: list[str], method) -> None:
+    """What goes with the goal options, before any file is read (``method``: the
+    :class:`~eosma.ik.IKMethod` of ``--method``, which must take goals)."""
+    refuse_without(method, "goals", given[0] + " goes with --method {methods} (the methods "
+                                    "that take goals), not --method {method}; drop --method")
+    if args.metric is not None and args.metric not in method.metrics:
+        raise InputError(f"{given[0]} solves with {method.name}, which uses the "
+                         f"{' or '.join(method.metrics)} rotation error; drop --metric "
+                         f"{args.metric}")
     for dest, needs in _NEEDS.items():
         if getattr(args, dest) is not None and getattr(args, needs) is None:
             raise InputError(f"{option(dest)} goes with {option(needs)}")

@@ -14,9 +14,11 @@ from eosma.cli.common import (
     chain_of,
     finite,
     from_rad,
+    ik_method,
     joint_values,
     parse_target,
     pyplot,
+    refuse_without,
     save_figure,
     to_rad,
 )
@@ -54,9 +56,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         target = np.array(DEMO_TARGET)  # P2-sim, the paper's simulation (m, rad)
     else:
         target = parse_target(args, chain)
-    extra = {"penalty": 1e-15} if args.method.upper() != "EOSMA-LM" else {}
-    try:
-        res = solve_ik(chain, target, method=args.method, seed=args.seed, q_ref=start, **extra)
+    method = ik_method(args.method)
+    refuse_without(method, "starts", "simulate solves from --start with --method {methods}, "
+                                     "not --method {method} (which takes no starts)")
+    try:  # with what the method adds to a q_ref (the paper's rule: Eq. 31's penalty)
+        res = solve_ik(chain, target, method=method.name, seed=args.seed, q_ref=start,
+                       **method.q_ref_keywords)
     except ValueError as exc:
         raise InputError(str(exc)) from None
     traj = joint_trajectory(chain, start, res.q, duration=args.duration, steps=args.steps)

@@ -8,6 +8,7 @@ from eosma.cli.common import (
     FIGURE_TYPES,
     chain_of,
     from_rad,
+    ik_method,
     parse_target,
     pyplot,
     save_figure,
@@ -35,8 +36,6 @@ def _plot_front(res, path: str) -> None:
 
 
 def cmd_pareto(args: argparse.Namespace) -> int:
-    from eosma.ik.pareto import HYBRID, pareto_ik
-    from eosma.optim import get_algorithm
     from eosma.precompile import start as start_precompile
 
     if args.plot is not None:
@@ -48,13 +47,10 @@ def cmd_pareto(args: argparse.Namespace) -> int:
     if target.ndim == 1 and target.shape[0] != 6:
         raise InputError("a Pareto front needs a full pose: 6 target numbers, --quat or "
                          "--matrix-json")
+    method = ik_method(args.algorithm, multiobjective=True)
     try:
-        if (args.algorithm.upper() != HYBRID
-                and not get_algorithm(args.algorithm).multiobjective):
-            raise InputError(f"{args.algorithm} is single-objective; pick a multi-objective "
-                             "algorithm such as MOEOSMA")
-        res = pareto_ik(chain, target, method=args.algorithm, seed=args.seed,
-                        metric=args.metric, ref=None if args.ref is None else tuple(args.ref))
+        res = method.solve(chain, target, seed=args.seed, metric=args.metric,
+                           ref=None if args.ref is None else tuple(args.ref))
     except ValueError as exc:
         raise InputError(str(exc)) from None
     if args.plot is not None:

@@ -1,5 +1,5 @@
 """The argument parser of ``eosma``: one ``add_<command>_parser(sub)`` per command (the
-``bench`` commands come from :mod:`eosma.bench.cli`)."""
+``bench`` commands come from :mod:`eosma.cli.bench`)."""
 
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ from eosma.cli.motion import (
 )
 from eosma.cli.pareto import cmd_pareto
 from eosma.cli.solve import cmd_fk, cmd_robots, cmd_solve
+from eosma.ik.methods import DEFAULT
 
 MAX_FAILURES = 10**6  # as the solvers' own domain of max_failures
 
@@ -63,7 +64,7 @@ def build_parser() -> argparse.ArgumentParser:
                 add_simulate_parser, add_path_parser, add_warmup_parser, add_demo_parser):
         add(sub)
 
-    from eosma.bench.cli import add_bench_commands
+    from eosma.cli.bench import add_bench_commands
 
     add_bench_commands(sub)
     return parser
@@ -139,17 +140,19 @@ def add_solve_parser(sub) -> None:
                         "reason, q1..qn in --angle-unit) or FILE.json")
     p.add_argument("--mode", choices=("position", "pose"),
                    help="default: pose when an orientation is given, else position")
-    p.add_argument("--method", default="EOSMA-LM",
+    p.add_argument("--method", default=DEFAULT,
                    help="EOSMA-LM (default: EOSMA + damped least squares to 1e-9), EOSMA (the "
-                        "paper's), or any registered algorithm")
+                        "paper's), any registered algorithm or IK method "
+                        "(eosma.ik.ik_method_names())")
     p.add_argument("--metric", choices=("geodesic", "euler"),
                    help="orientation error of the pose fitness: geodesic (default) or the "
                         "paper's Eq. 30 Euler error (metaheuristic methods only)")
     p.add_argument("--q-ref", nargs="+", type=real(), metavar="Q",
                    help="joints to stay close to, in --angle-unit (EOSMA-LM: the closest "
-                        "solution its local search reaches)")
+                        "solution its local search reaches; a paper method: Eq. 31's penalty "
+                        "w = 1e-15)")
     p.add_argument("--x0", nargs="+", type=real(), metavar="Q",
-                   help="joints to start from, in --angle-unit (a warm start, EOSMA-LM)")
+                   help="joints to start from, in --angle-unit (a warm start)")
     p.add_argument("--seed", type=SEED, help="random seed (default: fresh, and printed)")
     p.add_argument("--max-failures", type=integer(1, MAX_FAILURES),
                    help="failed runs allowed before giving up (default 10 as in the paper; "
@@ -167,8 +170,8 @@ def add_solve_parser(sub) -> None:
 
 def add_goal_args(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group(
-        "goals", "What the target leaves free (eosma.goals; one target, --method EOSMA-LM "
-                 "only): constraints held\nto 1e-9, costs made small while they hold. A "
+        "goals", "What the target leaves free (eosma.goals; one target, a method that takes "
+                 "goals: EOSMA-LM): constraints held\nto 1e-9, costs made small while they hold. A "
                  "position --target stays a position; a pose\nwith --position-box or "
                  "--orientation-cone is held only that closely; --target may be left\nout "
                  "when --axis, --look-at or --goals gives a constraint.")
@@ -235,7 +238,7 @@ def add_simulate_parser(sub) -> None:
     add_pose_args(p)
     p.add_argument("--start", nargs="+", type=real(), metavar="Q",
                    help="current joints (default: the paper's θ1 on paper7dof)")
-    p.add_argument("--method", default="EOSMA-LM",
+    p.add_argument("--method", default=DEFAULT,
                    help="EOSMA-LM (closest solution by null-space descent) or EOSMA (Eq. 31 "
                         "penalty w = 1e-15, as in the paper)")
     p.add_argument("--seed", type=SEED, help="random seed")

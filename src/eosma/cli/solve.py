@@ -1,5 +1,5 @@
 """``eosma robots``, ``eosma fk`` and ``eosma solve``: one target, or every row of
-``--targets-file`` with EOSMA-LM (the batch)."""
+``--targets-file`` with a method that solves batches (EOSMA-LM)."""
 
 from __future__ import annotations
 
@@ -15,10 +15,12 @@ from eosma.cli.common import (
     LISTED,
     chain_of,
     from_rad,
+    ik_method,
     joint_values,
+    method_starts,
     parse_target,
     print_result,
-    start_joints,
+    refuse_without,
 )
 from eosma.cli.goals import (
     check_goal_options,
@@ -128,12 +130,10 @@ def cmd_solve(args: argparse.Namespace) -> int:
                          "--matrix-json")
     if mode == "position":
         target = target[:3, 3] if target.ndim == 2 else target[:3]
-    starts = start_joints(args, chain)
-    if starts and args.method.upper() != "EOSMA-LM":
-        raise InputError("--q-ref and --x0 go with --method EOSMA-LM (the paper's methods "
-                         "take q_ref only with an Eq. 31 penalty, in the Python API)")
+    method = ik_method(args.method)
+    starts = method_starts(args, chain, method)
     try:
-        res = solve_ik(chain, target, mode=mode, method=args.method, seed=args.seed,
+        res = solve_ik(chain, target, mode=mode, method=method.name, seed=args.seed,
                        max_failures=args.max_failures, metric=args.metric, **starts)
     except ValueError as exc:
         raise InputError(str(exc)) from None
@@ -142,18 +142,20 @@ def cmd_solve(args: argparse.Namespace) -> int:
 
 
 def _solve_goals(args: argparse.Namespace, given: list[str]) -> int:
-    """``eosma solve`` with goal options: EOSMA-LM on the target's constraint and the
-    goals (:mod:`eosma.cli.goals`); one line per goal after the usual result."""
+    """``eosma solve`` with goal options: a method that takes goals (EOSMA-LM) on the target's
+    constraint and the goals (:mod:`eosma.cli.goals`); one line per goal after the usual
+    result."""
     from eosma.ik import solve_ik
 
-    check_goal_options(args, given)
+    method = ik_method(args.method, multiobjective=None)
+    check_goal_options(args, given, method)
     chain = chain_of(args)
     target = parse_target(args, chain) if has_target(args) else None
     goals = goal_list(args, chain, target)
-    starts = start_joints(args, chain)
+    starts = method_starts(args, chain, method)
     try:
-        res = solve_ik(chain, goals=goals, seed=args.seed, max_failures=args.max_failures,
-                       x0=starts.get("x0"), q_ref=starts.get("q_ref"))
+        res = solve_ik(chain, goals=goals, method=method.name, seed=args.seed,
+                       max_failures=args.max_failures, **starts)
     except ValueError as exc:
         raise InputError(str(exc)) from None
     print_result(res, args)
@@ -162,19 +164,22 @@ def _solve_goals(args: argparse.Namespace, given: list[str]) -> int:
     return 0 if res.success else 1
 
 
-def _solve_batch_checks(args: argparse.Namespace) -> None:
-    """The options that do not go with ``--targets-file`` (before anything is read)."""
+def _solve_batch_checks(args: argparse.Namespace):
+    """The options that do not go with ``--targets-file`` (before anything is read); the
+    method that solves the batch."""
     given = [o for o in ("target", "matrix_json", "quat", "rpy", "euler")
              if getattr(args, o) is not None]
     if given:
         raise InputError(f"give either --targets-file or --{given[0].replace('_', '-')}, "
                          "not both")
-    if args.method.upper() != "EOSMA-LM":
-        raise InputError(f"--targets-file solves with EOSMA-LM only, not --method "
-                         f"{args.method}; solve one target at a time for the other methods")
-    if args.metric == "euler":
-        raise InputError("--targets-file solves with EOSMA-LM, which uses the geodesic "
-                         "rotation error; drop --metric euler")
+    method = ik_method(args.method, multiobjective=None)
+    refuse_without(method, "batch", "--targets-file solves with {methods} only, not --method "
+                                    "{method}; solve one target at a time for the other methods")
+    if args.metric is not None and args.metric not in method.metrics:
+        raise InputError(f"--targets-file solves with {method.name}, which uses the "
+                         f"{' or '.join(method.metrics)} rotation error; drop --metric "
+                         f"{args.metric}")
+    return method
 
 
 @contextlib.contextmanager
@@ -202,17 +207,17 @@ def _solve_batch(args: argparse.Namespace) -> int:
     """``eosma solve --targets-file FILE``: every row with solve_ik_batch."""
     from eosma.ik import solve_ik_batch
 
-    _solve_batch_checks(args)
+    method = _solve_batch_checks(args)
     out = None if args.out is None else check_out_file(args.out, "--out", BATCH_OUT_TYPES)
     chain = chain_of(args)
-    starts = start_joints(args, chain)
+    starts = method_starts(args, chain, method)
     targets = scale_rows(read_rows_file(args.targets_file, "--targets-file"), args, chain,
                           "--targets-file")
     m = targets.shape[0]
     with _progress(m, f"solving {m} targets") as on_progress:
-        res = solve_ik_batch(chain, targets, seed=args.seed, max_failures=args.max_failures,
-                             mode=args.mode, on_progress=on_progress, x0=starts.get("x0"),
-                             q_ref=starts.get("q_ref"))
+        res = solve_ik_batch(chain, targets, method=method.name, seed=args.seed,
+                             max_failures=args.max_failures, mode=args.mode,
+                             on_progress=on_progress, **starts)
     unit = args.angle_unit
     solved = int(res.success.sum())
     data = {"seed": res.seed, "time_s": res.time_s, "mode": res.mode, "angle_unit": unit,

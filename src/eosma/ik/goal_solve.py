@@ -6,14 +6,29 @@ A target given as today becomes a :class:`~eosma.goals.Pose` or
 :mod:`eosma.ik.goal_solver`: projected LM on the stacked constraint rows from ``x0`` (or
 ``q_ref``), the named configurations and uniform random starts; without costs the first exact
 start ends the search; with costs the :data:`DESCENDED` least costly of
-:data:`EXACT_SOLUTIONS` exact solutions walk down the costs in the constraints' null space,
-and the least costly walk is returned. When no start reaches the constraints,
-:data:`GLOBAL_STARTS` EOSMA runs on the goals' fitness follow (compiled on first need), as in
-EOSMA-LM; with costs, :data:`COST_GLOBAL_STARTS` run beside the random starts' solutions.
+:data:`EXACT_SOLUTIONS` exact solutions walk a short way down the costs in the constraints'
+null space, the best two to the end, and the least costly walk is returned. When no start
+reaches the constraints, :data:`GLOBAL_STARTS` EOSMA runs on the goals' fitness follow
+(compiled on first need), as in EOSMA-LM; with costs, :data:`COST_GLOBAL_STARTS` run beside
+the random starts' solutions.
+
+Why no EOSMA runs with costs (``benchmarks/bench_goal_starts.py``, 20 random exact Panda
+poses, the three rules alternated pose by pose): 4 EOSMA runs (N = 20, 30 iterations) added
+to the default made each call 2.1–2.4× as long; at that time, more random exact solutions and
+walks instead gave the best value on 100 % (Manipulability) and 90 % (LimitMargin) of poses,
+the EOSMA runs on 95 % and 65 %, the default alone on 95 % and 55 %. So random starts come
+first here, and EOSMA's global phase is the fallback for goals no start reaches (it reached
+every one of 12 Position + Axis targets that a single random start missed).
+
+Costs against the best of 200 exact solutions from random starts (``MULTISTART-LM``, other
+seeds), 12 Panda poses, LimitMargin: 4 full walks of 32 solutions ended at 0.95–0.997 of it
+on 2 poses (the best branch's solutions were not among the 4 least costly before walking);
+16 short walks and 2 full ones reach at least it on all 12.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from functools import lru_cache
@@ -36,9 +51,7 @@ from eosma.ik.result import IKResult
 from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
-from eosma.kinematics._kernels import fk_jacobian
 from eosma.objectives import goals as kinds
-from eosma.objectives.goals.table import goal_values
 
 NAME = "EOSMA-LM"
 STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
@@ -107,22 +120,18 @@ def _budget(starts: int, exact: int, global_starts: int, descended: int) -> np.n
     return budget
 
 
-def report(chain: Chain, goals: tuple[kinds.Goal, ...], table: np.ndarray, q: np.ndarray,
-           tol: float) -> list[GoalValue]:
-    """Each goal's value at q."""
-    T, J = np.empty((3, 4)), np.empty((6, chain.dof))
-    fk_jacobian(chain.frames, chain.joint_types, q, T, J)
-    out = np.zeros((len(goals), 2))
-    goal_values(table, q, T, J, chain.lower, chain.upper, kinds.row_count(goals), out)
-    values = []
-    for g, (a, b) in zip(goals, out, strict=True):
+def report(goals: tuple[kinds.Goal, ...], values: np.ndarray, tol: float) -> list[GoalValue]:
+    """Each goal's value from the solver's (G, 2) record of them at the answer
+    (:func:`~eosma.objectives.goals.table.goal_values`)."""
+    out = []
+    for g, (a, b) in zip(goals, values.tolist(), strict=True):
         if g.is_cost:
-            values.append(GoalValue(g, float(a), None, (float(a),)))
+            out.append(GoalValue(g, a, None, (a,)))
         else:
-            errors = (float(a), float(b)) if g.kind == kinds.Pose.kind else (float(a),)
-            worst = max(errors) if all(np.isfinite(errors)) else np.inf
-            values.append(GoalValue(g, worst, bool(worst <= tol), errors))
-    return values
+            errors = (a, b) if g.kind == kinds.Pose.kind else (a,)
+            worst = max(errors) if all(map(math.isfinite, errors)) else math.inf
+            out.append(GoalValue(g, worst, worst <= tol, errors))
+    return out
 
 
 def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
@@ -150,7 +159,7 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         gs.solve_goals_global(*args, root, 0, _budget(starts, exact, global_starts, DESCENDED),
                               q, stats, errors)
     kernel_time = time.perf_counter() - t0
-    values = report(chain, listed, table, q, tol)
+    values = report(listed, errors, tol)
     within = bool(stats[WITHIN])
     success = within and all(v.holds for v in values if v.holds is not None)
     attempts = int(stats[gs.ATTEMPTS])

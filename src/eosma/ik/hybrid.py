@@ -56,13 +56,15 @@ import numpy as np
 from eosma._tiers import Tiered
 from eosma.checks import Param
 from eosma.ik import _solver
+from eosma.ik.outcome import FOUND_FROM as _FOUND_FROM
+from eosma.ik.outcome import reason as _reason
+from eosma.ik.outcome import success as _success
 from eosma.ik.result import IKBatchResult, IKResult
 from eosma.ik.starts import joint_rows, root_words
 from eosma.ik.starts import named as _named
 from eosma.ik.target import (
     as_pose_rows,
     as_target,
-    beyond_reach,
     check_reach,
     mark_far_rows,
     pose_matrix_problem,
@@ -84,7 +86,9 @@ MAX_FAILURES = LOCAL_STARTS + RANDOM_STARTS + GLOBAL_STARTS
 # none of 30,000 (issue 11).
 MAX_FAILURES_SET = MAX_FAILURES + 50
 LM_STEPS = 30  # per start
-LONG_LM_STEPS = 300  # after an EOSMA start, and from a q_ref near the target
+LONG_LM_STEPS = 300  # after an EOSMA start, from a q_ref near the target, and in a rescue
+RESCUE_ROUNDS = 2  # more rounds of the budget for a target it left unreached
+_MASK64 = (1 << 64) - 1
 GLOBAL_POP, GLOBAL_ITERS = 20, 30
 NULL_GAIN = 0.1
 BATCH_CHUNK = 4096  # targets per parallel kernel call (progress granularity)
@@ -103,9 +107,6 @@ def _compile_target_checks() -> None:
 # the target checks are compiled with it
 _LOCAL = Tiered(_solver.solve_local, then=_compile_target_checks)
 
-_FOUND_FROM = {_solver.FROM_X0: "x0", _solver.FROM_Q_REF: "q_ref",
-               _solver.FROM_NAMED: "named", _solver.FROM_LOCAL: "local",
-               _solver.FROM_RANDOM: "random", _solver.FROM_GLOBAL: "global"}
 _NO_HISTORY = np.zeros(0)
 
 
@@ -142,7 +143,7 @@ def _mode(mode: str | None, has_rotation: bool) -> bool:
 
 
 @lru_cache(maxsize=64)
-def _budget(max_failures: int, global_phase: bool = True) -> np.ndarray:
+def _budget(max_failures: int, global_phase: bool = True, steps: int = LM_STEPS) -> np.ndarray:
     """The kernel's budget record: ``max_failures`` fallback starts, local ones first (used
     only with x0 or q_ref), then random ones, then EOSMA ones (none without
     ``global_phase``: all random)."""
@@ -154,7 +155,7 @@ def _budget(max_failures: int, global_phase: bool = True) -> np.ndarray:
     budget[_solver.B_GLOBAL] = max_failures - local - random
     budget[_solver.B_POP] = GLOBAL_POP
     budget[_solver.B_ITERS] = GLOBAL_ITERS
-    budget[_solver.B_STEPS] = LM_STEPS
+    budget[_solver.B_STEPS] = steps
     budget[_solver.B_LONG_STEPS] = LONG_LM_STEPS
     budget.setflags(write=False)
     return budget
@@ -181,7 +182,7 @@ def _settings(tol: float, max_failures: int, null_gain: float, use_rot: bool,
 
 
 def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, parallel=False,
-         first=0, global_phase=True):
+         first=0, global_phase=True, steps=LM_STEPS):
     """Solve every row; returns (Q, S, compiled): compiled is False when the local phase of a
     single row ran as its Python twin (:mod:`eosma._tiers`, the same bits)."""
     m = rows.shape[0]
@@ -189,7 +190,7 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     S = np.full((m, _solver.N_STATS), np.nan)
     named = _named(chain) if global_phase else _named(chain)[:0]
     rows = _read_only(rows)
-    budget = _budget(max_failures, global_phase)
+    budget = _budget(max_failures, global_phase, steps)
     args = (chain.frames, chain.joint_types, chain.lower, chain.upper)
     if m == 1:  # solve_local itself, with the argument types solve_many gives it: a first
         # solve compiles no solve_many (whose own compile re-optimizes all of solve_local's)
@@ -215,6 +216,36 @@ def _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, pa
     return Q, S, True
 
 
+def _rescue(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, Q, S,
+            first=0) -> None:
+    """Rows that the whole budget left unreached (in Q, S, in place) get up to
+    :data:`RESCUE_ROUNDS` more rounds of it, each from streams of its own (the root words
+    turned by the round) and with :data:`LONG_LM_STEPS` per start; the best answer is kept,
+    the evaluations and attempts add up. Without it 1 Panda and 5 paper7dof poses of 100,000
+    reachable ones failed in a batch, 0 and 6 solved one by one (iiwa14: none); with it none
+    of the 600,000 (``benchmarks/bench_tail.py``), the p99.9 time unchanged. A target beyond
+    the arm's reach skips it; one within reach that no round reaches costs three budgets."""
+    base = chain.frames[0, :, 3]
+    for i in np.flatnonzero(S[:, _solver.STATUS] == _solver.NOT_REACHED):
+        if not np.linalg.norm(rows[i, 0, :, 3] - base) <= chain.reach:
+            continue  # out of reach (or NaN): no round could reach it
+        one = slice(i, i + 1)
+        for r in range(1, RESCUE_ROUNDS + 1):
+            turned = root ^ np.uint64((0x9E3779B97F4A7C15 * r) & _MASK64)
+            q, s, _ = _run(chain, rows[one], use_rot, tol, _part(X0, one), _part(Q_ref, one),
+                           null_gain, turned, max_failures, first=first + i,
+                           steps=LONG_LM_STEPS)
+            nfev, attempts = S[i, _solver.NFEV] + s[0, _solver.NFEV], \
+                S[i, _solver.ATTEMPTS] + s[0, _solver.ATTEMPTS]
+            reached = s[0, _solver.STATUS] != _solver.NOT_REACHED
+            if reached or s[0, _solver.POS] + s[0, _solver.ROT] \
+                    < S[i, _solver.POS] + S[i, _solver.ROT]:
+                Q[i], S[i] = q[0], s[0]
+            S[i, _solver.NFEV], S[i, _solver.ATTEMPTS] = nfev, attempts
+            if reached:
+                break
+
+
 def _first_row(A: np.ndarray) -> np.ndarray:
     """What :func:`eosma.ik._solver._row` gives solve_local for target 0 of (0 or 1, n)
     rows."""
@@ -230,25 +261,6 @@ def _read_only(rows: np.ndarray) -> np.ndarray:
     return rows
 
 
-def _reason(chain: Chain, stats: np.ndarray, target_position: np.ndarray, tol: float,
-            use_rot: bool, bad: str | None = None) -> str:
-    if bad is not None:
-        return bad
-    status = int(stats[_solver.STATUS])
-    if status in _FOUND_FROM:
-        return _found(status, tol, use_rot)
-    pos, ang = stats[_solver.POS], stats[_solver.ROT]
-    errors = f"errors {pos:.3g} m, {ang:.3g} rad" if use_rot else f"position error {pos:.3g} m"
-    return (f"{errors} not within {tol:g} after {int(stats[_solver.ATTEMPTS])} attempts"
-            + beyond_reach(chain, target_position))
-
-
-@lru_cache(maxsize=256)
-def _found(status: int, tol: float, use_rot: bool) -> str:
-    what = "position and rotation errors" if use_rot else "position error"
-    return f"{what} within {tol:g} (from {_FOUND_FROM[status]})"
-
-
 def _pose_row(target) -> tuple[np.ndarray, bool]:
     """One target as (1, K, 3, 4) pose rows and whether it carries a rotation (the checks of
     :func:`~eosma.ik.target.as_target`, without building a Target for a plain matrix)."""
@@ -257,12 +269,6 @@ def _pose_row(target) -> tuple[np.ndarray, bool]:
         return target[None, None, :3, :].copy(), True
     tgt = as_target(target)  # the other forms, and the error for a bad matrix
     return tgt.rows()[None], tgt.has_orientation
-
-
-def _success(stats: np.ndarray, tol: float, use_rot: bool) -> np.ndarray:
-    pos = stats[..., _solver.POS]
-    ok = pos <= tol
-    return ok & (stats[..., _solver.ROT] <= tol) if use_rot else ok
 
 
 def solve(chain: Chain, target, *, mode: str | None = None, seed=None,
@@ -311,6 +317,8 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
     t0 = time.perf_counter()
     Q, S, compiled = _run(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures,
                           global_phase=global_phase)
+    if global_phase:
+        _rescue(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, Q, S)
     kernel_time = time.perf_counter() - t0
     q, stats = Q[0], S[0]
     pos, ang = float(stats[_solver.POS]), float(stats[_solver.ROT])
@@ -363,6 +371,7 @@ def solve_batch(chain: Chain, targets, *, mode: str | None = None, seed=None, x0
                                 parallel=stop - start > 1, first=start)
         if on_progress is not None:
             on_progress(stop, m)
+    _rescue(chain, rows, use_rot, tol, X0, Q_ref, null_gain, root, max_failures, Q, S)
     success = _success(S, tol, use_rot)
     success[[i for i, r in enumerate(bad) if r is not None]] = False
     status = S[:, _solver.STATUS].astype(int)

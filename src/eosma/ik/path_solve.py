@@ -11,7 +11,6 @@ import numpy as np
 from eosma.checks import flag
 from eosma.ik import _solver
 from eosma.ik.hybrid import (
-    _FOUND_FROM,
     _MAX_STEP,
     NULL_GAIN,
     _budget,
@@ -19,10 +18,11 @@ from eosma.ik.hybrid import (
     _failures,
     _mode,
     _read_only,
-    _reason,
-    _success,
     settings,
 )
+from eosma.ik.outcome import FOUND_FROM as _FOUND_FROM
+from eosma.ik.outcome import reason as _reason
+from eosma.ik.outcome import success as _success
 from eosma.ik.result import Discontinuity, PathResult
 from eosma.ik.starts import joint_rows, root_words
 from eosma.ik.starts import named as _named

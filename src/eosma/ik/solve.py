@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import time
 
-from eosma.ik import hybrid, path_solve
-from eosma.ik.methods import DEFAULT, get_ik_method, solve_with
+from eosma.ik import hybrid
+from eosma.ik.methods import DEFAULT, get_ik_method, solve_many, solve_with
 from eosma.ik.result import IKBatchResult, IKResult, PathResult
 from eosma.kinematics import Chain, get_robot
 
 __all__ = ["IKResult", "solve_ik", "solve_ik_batch", "solve_path"]
+# keywords of solve_ik_batch / solve_path whose defaults go only to a method that takes them
+_DEFAULTS = {"null_gain": hybrid.NULL_GAIN, "smooth": True}
 
 
 def solve_ik(robot: str | Chain, target=None, *, method: str = DEFAULT,
@@ -51,12 +53,14 @@ def solve_ik(robot: str | Chain, target=None, *, method: str = DEFAULT,
     return res
 
 
-def solve_ik_batch(robot: str | Chain, targets=None, *, seed=None, x0=None, q_ref=None,
-                   tol: float | None = None, max_failures: int | None = None,
-                   mode: str | None = None, null_gain: float = hybrid.NULL_GAIN,
-                   on_progress=None, goals=None,
+def solve_ik_batch(robot: str | Chain, targets=None, *, method: str = DEFAULT, seed=None,
+                   x0=None, q_ref=None, tol: float | None = None,
+                   max_failures: int | None = None, mode: str | None = None,
+                   null_gain: float = hybrid.NULL_GAIN, on_progress=None, goals=None,
                    exact_solutions: int | None = None) -> IKBatchResult:
-    """EOSMA-LM on many targets at once, in parallel over targets in compiled code.
+    """Many targets at once with ``method`` (one that has the ``batch`` capability; the
+    default, EOSMA-LM, in parallel over targets in compiled code). A keyword left at its
+    default goes only to a method that takes it.
 
     ``targets``: (M, 3) positions, (M, 6) paper poses or (M, 4, 4) matrices; ``x0`` / ``q_ref``
     (n,) for all or (M, n) per target. Target i draws from streams derived from ``seed`` and
@@ -78,25 +82,23 @@ def solve_ik_batch(robot: str | Chain, targets=None, *, seed=None, x0=None, q_re
     ``NUMBA_THREADING_LAYER=workqueue``, or where neither OpenMP nor TBB is installed) their
     parallel kernels take turns; under ``omp`` or ``tbb`` they run side by side.
     """
-    if goals is not None or targets is None:
-        from eosma.ik import goal_batch  # compiled code only goals need: loaded with them
-
-        return goal_batch.solve_batch(get_robot(robot), targets, goals, mode=mode, seed=seed,
-                                      x0=x0, q_ref=q_ref, tol=tol, max_failures=max_failures,
-                                      exact_solutions=exact_solutions,
-                                      on_progress=on_progress)
-    return hybrid.solve_batch(get_robot(robot), targets, mode=mode, seed=seed, x0=x0, q_ref=q_ref,
-                              tol=tol, max_failures=max_failures, null_gain=null_gain,
-                              on_progress=on_progress)
+    return solve_many(get_ik_method(method), "batch", get_robot(robot), targets,
+                      defaults=_DEFAULTS, seed=seed,
+                      x0=x0, q_ref=q_ref, tol=tol, max_failures=max_failures, mode=mode,
+                      null_gain=null_gain, on_progress=on_progress, goals=goals,
+                      exact_solutions=exact_solutions)
 
 
-def solve_path(robot: str | Chain, poses=None, *, q0, tol: float | None = None,
-               max_step: float | None = None, mode: str | None = None, seed=None,
-               max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
-               smooth: bool = True, goals=None) -> PathResult:
-    """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`), each refined from the
-    previous answer (the first from ``q0``), so the closest branch is followed; then, with
-    ``smooth``, where that greedy pass has a step over twice its median step, the path's total
+def solve_path(robot: str | Chain, poses=None, *, q0, method: str = DEFAULT,
+               tol: float | None = None, max_step: float | None = None,
+               mode: str | None = None, seed=None, max_failures: int | None = None,
+               null_gain: float = hybrid.NULL_GAIN, smooth: bool = True,
+               goals=None) -> PathResult:
+    """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`) with ``method`` (one
+    that has the ``path`` capability; default EOSMA-LM; a keyword left at its default goes
+    only to a method that takes it), each refined from the previous answer (the first from
+    ``q0``), so the closest branch is followed; then, with ``smooth``, where that greedy pass
+    has a step over twice its median step, the path's total
     squared joint motion is minimised with every pose kept, which spreads its jumps over the
     poses around them. Every discontinuity (a joint step over ``max_step`` rad, a pose
     reached only by leaving the branch, a pose not reached) is listed in ``discontinuities``
@@ -107,12 +109,7 @@ def solve_path(robot: str | Chain, poses=None, *, q0, tol: float | None = None,
     the previous answer that the null-space walk reaches (:mod:`eosma.ik.goal_path`), so a
     free roll, a box or a cone is used to stay near the previous joints (no smoothing pass).
     """
-    if goals is not None or poses is None:
-        from eosma.ik import goal_path  # compiled code only goals need: loaded with them
-
-        return goal_path.solve_path(get_robot(robot), poses, goals, q0=q0, tol=tol,
-                                    max_step=max_step, mode=mode, seed=seed,
-                                    max_failures=max_failures)
-    return path_solve.solve_path(get_robot(robot), poses, q0=q0, tol=tol, max_step=max_step,
-                             mode=mode, seed=seed, max_failures=max_failures,
-                             null_gain=null_gain, smooth=smooth)
+    return solve_many(get_ik_method(method), "path", get_robot(robot), poses,
+                      defaults=_DEFAULTS, q0=q0, tol=tol,
+                      max_step=max_step, mode=mode, seed=seed, max_failures=max_failures,
+                      null_gain=null_gain, smooth=smooth, goals=goals)

@@ -12,6 +12,7 @@ import re
 import sys
 import threading
 import warnings
+from collections.abc import Callable
 from dataclasses import replace
 
 from eosma._jit import is_kernel
@@ -43,8 +44,6 @@ _TABLE: dict[str, tuple[str, str, bool]] = {
     )},
 }
 
-# eosma's own IK methods (eosma.ik.methods, eosma.ik.pareto): their names are taken too
-_RESERVED = ("EOSMA-LM", "MULTISTART-LM", "MOEOSMA-LM")
 ENTRY_POINT_GROUP = "eosma.algorithms"
 _NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.+/-]*")
 
@@ -55,19 +54,46 @@ _registered: dict[str, Algorithm] = {}  # by register_algorithm
 _plugins: dict[str, Algorithm] | None = None  # entry points, found on first need
 _plugin_errors: dict[str, str] = {}  # entry-point name → why it did not load
 _lock = threading.RLock()  # one discovery, one registration at a time
+# Other registries' checks of a new algorithm's name (eosma.ik's IK methods: this module knows
+# none of them), each raising a ValueError for a name it holds
+_name_guards: list[Callable[[str], None]] = []
 
 
 class AlgorithmLoadError(ImportError):
     """An algorithm that is installed (an entry point) but cannot be loaded."""
 
 
-def _check_name(name: object) -> str:
+def valid_name(name: object, what: str = "an algorithm") -> str:
+    """``name`` if it is letters, digits and ``_ . + - /`` (starting with a letter or digit),
+    else a ValueError naming ``what`` it names."""
     if not isinstance(name, str) or not _NAME.fullmatch(name):
-        raise ValueError(f"an algorithm's name must be letters, digits and _ . + - / (starting "
+        raise ValueError(f"{what}'s name must be letters, digits and _ . + - / (starting "
                          f"with a letter or digit), got {name!r}")
-    if name.upper() in {n.upper() for n in (*_TABLE, *_RESERVED)}:
-        raise ValueError(f"{name} is the name of a built-in method of eosma, which cannot be "
-                         "replaced; choose another name")
+    return name
+
+
+def builtin_name_error(name: str) -> ValueError:
+    """The error for a registration that takes the name of one of eosma's own methods."""
+    return ValueError(f"{name} is the name of a built-in method of eosma, which cannot be "
+                      "replaced; choose another name")
+
+
+def guard_names(check: Callable[[str], None]) -> None:
+    """Have ``check(name)`` vet every algorithm name before it is registered (by
+    :func:`register_algorithm` or an entry point): it raises a ValueError for a name that
+    another registry holds. The IK-method registry (:mod:`eosma.ik.methods`) adds its own
+    here, so that no algorithm takes an IK method's name."""
+    with _lock:
+        if check not in _name_guards:
+            _name_guards.append(check)
+
+
+def _check_name(name: object) -> str:
+    name = valid_name(name)
+    if name.upper() in {n.upper() for n in _TABLE}:
+        raise builtin_name_error(name)
+    for check in _name_guards:
+        check(name)
     return name
 
 
@@ -112,8 +138,9 @@ def _kind(value: object) -> str:
 def register_algorithm(spec: Algorithm, *, replace: bool = False) -> None:
     """Add ``spec`` (an :class:`AlgorithmSpec` or an :class:`AskTellAlgorithm`) to the registry
     under ``spec.name``, for ``minimize``, ``minimize_multi``, ``solve_ik(method=...)``,
-    ``pareto_ik`` and study specs. Built-in names (case-insensitive) are refused; a name
-    already registered (or installed by an entry point) is replaced only with ``replace``."""
+    ``pareto_ik`` and study specs. Built-in names and IK methods' names (case-insensitive)
+    are refused; a name already registered (or installed by an entry point) is replaced only
+    with ``replace``."""
     replace = flag(replace, "replace")
     spec = _check_algorithm(spec)
     with _lock:

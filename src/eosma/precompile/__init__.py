@@ -134,8 +134,13 @@ def record(method: str) -> list[Entry]:
 
     from eosma._tiers import compiled_only
     from eosma.ik import solve_ik
-    from eosma.ik.pareto import HYBRID, pareto_ik
+    from eosma.ik.methods import get_ik_method
     from eosma.optim import get_algorithm
+
+    ik_method = get_ik_method(method, multiobjective=None)
+    if ik_method.algorithm is None:
+        raise ValueError(f"{ik_method.name} runs no algorithm of the registry: nothing to record")
+    spec = get_algorithm(ik_method.algorithm)
 
     compiled: list[tuple[Any, tuple]] = []
 
@@ -148,15 +153,13 @@ def record(method: str) -> list[Entry]:
 
     pose = [0.5, -0.25, 0.75, 0.0, 0.0, 0.0]
     with compiled_only(), event.install_listener("numba:compile", Listener()):
-        if method == HYBRID:
-            pareto_ik("paper7dof", pose, seed=0, pop_size=10, max_iter=2)
-        elif (spec := get_algorithm(method)).multiobjective:
-            pareto_ik("paper7dof", pose, method=spec.name, seed=0,
-                      pop_size=max(spec.min_pop_size, 10), max_iter=2)
+        if ik_method.multiobjective:  # a Pareto front (with MOEOSMA-LM's polish)
+            ik_method.solve("paper7dof", pose, seed=0, pop_size=max(spec.min_pop_size, 10),
+                            max_iter=2)
         else:
             for target, metric in (([0.5, -0.75, 0.75], "geodesic"), (pose, "euler"),
                                    (pose, "geodesic")):
-                solve_ik("paper7dof", target, method=spec.name, metric=metric, seed=0,
+                solve_ik("paper7dof", target, method=ik_method.name, metric=metric, seed=0,
                          pop_size=max(spec.min_pop_size, 10), max_iter=2, max_failures=1)
     found: list[Entry] = []
     for func, sig in compiled:
@@ -173,6 +176,15 @@ def _reads_back(signature: tuple[str, ...], types_: tuple) -> bool:
         return parse_types(signature) == types_
     except Exception:  # e.g. omitted(default=0.0)
         return False
+
+
+def recorded_methods() -> list[str]:
+    """The built-in IK methods whose first solve :func:`record` lists: those that run an
+    algorithm of the registry (every built-in algorithm, and MOEOSMA-LM)."""
+    from eosma.ik.methods import get_ik_method, ik_method_names
+
+    return [name for name in ik_method_names(multiobjective=None, builtin=True)
+            if get_ik_method(name, multiobjective=None).algorithm is not None]
 
 
 def record_all(names: list[str]) -> dict[str, list[Entry]]:
@@ -205,10 +217,7 @@ def main(argv: list[str] | None = None) -> Any:
 
     args = sys.argv[1:] if argv is None else argv
     if args == ["--record"]:
-        from eosma.ik.pareto import HYBRID
-        from eosma.optim import algorithm_names
-
-        write_signatures(record_all([*algorithm_names(builtin=True), HYBRID]))
+        write_signatures(record_all(recorded_methods()))
         return 0
     if len(args) == 3 and args[0] == "--record-one":
         Path(args[2]).write_text(json.dumps(record(args[1])), encoding="utf-8")
