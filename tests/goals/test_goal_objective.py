@@ -62,3 +62,20 @@ def test_the_eosma_phase_reaches_what_the_random_starts_missed():
         assert res.success, res.reason
         found.append(res.found_from)
     assert "global" in found  # one random start (after the named ones) missed some of them
+
+
+@pytest.mark.parametrize("method", ["EOSMA", "L-SHADE"])
+def test_paper_methods_solve_constraint_goals_by_their_rule(method):
+    arm = get_robot("iiwa14")
+    rng = np.random.default_rng(8)
+    T = arm.fk(arm.random_q(rng))
+    res = solve_ik(arm, goals=[goals.Position(T[:3, 3]), goals.Axis([0, 0, 1], T[:3, 2])],
+                   method=method, seed=1)
+    assert res.success and res.mode == "goals" and res.method == method
+    F = arm.fk(res.q)
+    assert np.linalg.norm(F[:3, 3] - T[:3, 3]) < 1e-6
+    assert _angle(F[:3, 2], T[:3, 2]) < 1e-6
+    assert [g.goal.label for g in res.goals] == ["Position", "Axis"]
+    assert res.position_error == pytest.approx(np.linalg.norm(F[:3, 3] - T[:3, 3]), abs=1e-12)
+    with pytest.raises(ValueError, match="constraint goals only"):
+        solve_ik(arm, T, goals=[goals.Manipulability()], method=method)

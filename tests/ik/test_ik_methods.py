@@ -107,7 +107,7 @@ def test_built_in_capabilities():
     assert get_ik_method("multistart-lm").capabilities == {"starts"}
     for name in ("EOSMA", "DE", "CMA-ES"):
         paper = get_ik_method(name)
-        assert paper.capabilities == {"starts"} and paper.algorithm == paper.name
+        assert paper.capabilities == {"starts", "constraints"} and paper.algorithm == paper.name
         assert paper.q_ref_keywords == {"penalty": 1e-15} and "euler" in paper.metrics
     front = get_ik_method("moeosma-lm", multiobjective=True)
     from eosma.ik import pareto
@@ -193,7 +193,8 @@ def _no_solve(chain, target, *, goals=None):
     ({"solve": 3}, TypeError, "solve must be a callable"),
     ({"name": "my method"}, ValueError, "an IK method's name must be letters, digits"),
     ({"capabilities": {"gaols"}}, ValueError,
-     "unknown capabilities gaols; capabilities: goals, batch, path, multiobjective, starts"),
+     "unknown capabilities gaols; capabilities: goals, constraints, batch, path, "
+     "multiobjective, starts"),
     ({"capabilities": "batch"}, TypeError, "capabilities must be a collection of names"),
     ({"solve_batch": None}, ValueError, "the 'batch' capability goes with solve_batch="),
     ({"capabilities": {"starts"}}, ValueError, r"'batch' capability goes with solve_batch= "

@@ -52,6 +52,7 @@ from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
+from eosma.objectives.goals.layout import PLACING, TURNING
 
 NAME = "EOSMA-LM"
 STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
@@ -172,11 +173,8 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         worst = max((v for v in values if v.holds is False), key=lambda v: v.value)
         reason = (f"{worst.goal.label} error {worst.value:.3g} not within {tol:g} after "
                   f"{attempts} attempts")
-    pose_errors = [v.errors for v in values
-                   if v.goal.kind in (kinds.Pose.kind, kinds.Position.kind)]
-    rotation = [v.errors[-1] for v in values
-                if v.goal.kind in (kinds.Pose.kind, kinds.Orientation.kind, kinds.Axis.kind,
-                                   kinds.LookAt.kind)]
+    pose_errors = [v.errors for v in values if v.goal.kind in PLACING]
+    rotation = [v.errors[-1] for v in values if v.goal.kind in TURNING]
     return IKResult(
         q=q, success=success, reason=reason,
         position_error=max((e[0] for e in pose_errors), default=float("nan")),

@@ -173,7 +173,7 @@ def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, error
     fk_jacobian(frames, jtypes, q_out, T, J)
     stats[WORST] = constraint_rows(table, T, J, e, Je, errors)
     stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, 0.0)
-    goal_values(table, q_out, T, J, lb, ub, m, errors)
+    goal_values(table, q_out, T, J, lb, ub, errors)
     stats[EXACT] = found
     stats[STATUS] = status
     within = True

@@ -16,13 +16,15 @@ from eosma.optim.registry import valid_name
 # What a method can do, as the command line, the bench and solve_ik_batch / solve_path ask it
 CAPABILITIES = MappingProxyType({
     "goals": "solve takes goals= (eosma.goals: constraints and costs)",
+    "constraints": "solve takes goals= of constraints only (no costs)",
     "batch": "solve_batch(chain, targets, **keywords) -> IKBatchResult, for solve_ik_batch",
     "path": "solve_path(chain, poses, *, q0, **keywords) -> PathResult, for solve_path",
     "multiobjective": "solve returns a Pareto front (pareto_ik's), not one answer",
     "starts": "solve takes x0 (a start) and q_ref (joints to stay close to)",
 })
 METRICS = ("geodesic", "euler")  # rotation errors: the geodesic angle, the paper's Eq. 30
-_NEEDS = {"goals": ("goals",), "starts": ("x0", "q_ref")}  # keywords a capability implies
+# the keywords a capability implies
+_NEEDS = {"goals": ("goals",), "constraints": ("goals",), "starts": ("x0", "q_ref")}
 
 
 def keywords_of(func: Callable) -> tuple[str, ...]:

@@ -52,7 +52,7 @@ OWN_METHODS = {m.name: m for m in (HYBRID, MULTISTART)}  # eosma's own: no algor
 # eosma's own Pareto-front method → the algorithm it runs first (eosma.ik.pareto's HYBRID and
 # HYBRID_BASE), its record made on first use (it reads pareto_ik's keywords)
 OWN_FRONTS = {"MOEOSMA-LM": "MOEOSMA"}
-_PAPER = frozenset({"starts"})  # what every method by the paper's rule can do
+_PAPER = frozenset({"starts", "constraints"})  # what every method by the paper's rule can do
 _FRONT = frozenset({"multiobjective"})  # and every Pareto-front method
 
 _registered: dict[str, IKMethod] = {}  # by register_ik_method, under the upper-case name

@@ -14,6 +14,7 @@ from eosma.ik.result import IKResult
 from eosma.ik.starts import check_turns
 from eosma.ik.target import as_target, beyond_reach, check_reach, distance, ik_problem
 from eosma.kinematics import Chain, euler_eq26, rotation_error
+from eosma.kinematics._kernels import fk_jacobian
 from eosma.optim import OptimizeResult, get_algorithm, minimize
 from eosma.paper import MAX_FAILURES, PRESETS, SUCCESS_THRESHOLD, TABLE3
 
@@ -71,9 +72,19 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
           metric: str | None = None, w1: float = 0.5, w2: float = 0.5, penalty: float = 0.0,
           q_ref=None, preset: str | None = None, pop_size: int | None = None,
           max_iter: int | None = None, max_nfev: int | None = None,
-          target_fitness: float | None = None, x0=None, **params: float) -> IKResult:
+          target_fitness: float | None = None, x0=None, goals=None,
+          **params: float) -> IKResult:
     """``algorithm`` run by the paper's rule (see the module text); the best run is returned,
-    with ``success=False`` and a reason when none met the rule."""
+    with ``success=False`` and a reason when none met the rule. With ``goals`` (constraints
+    only; the target, if any, is their Pose or Position constraint) the rule runs on their
+    fitness (:meth:`~eosma.objectives.Problem.goals`: the weighted constraint errors, a Pose's
+    as Eq. 28), Table 3's pose settings when a constraint turns the tool, and
+    ``res.goals`` gives each goal's error."""
+    if goals is not None or target is None:
+        return _solve_goals(chain, target, algorithm, goals, mode=mode, seed=seed,
+                            max_failures=max_failures, success_threshold=success_threshold,
+                            preset=preset, pop_size=pop_size, max_iter=max_iter,
+                            max_nfev=max_nfev, target_fitness=target_fitness, x0=x0, **params)
     tgt = as_target(target)
     check_reach(chain, tgt.position)
     for name, q in (("x0", x0), ("q_ref", q_ref)):  # a shape or NaN is refused further on
@@ -148,3 +159,77 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
                   "success_threshold": success_threshold, "max_failures": max_failures,
                   "max_nfev": max_nfev, "target_fitness": target_fitness},
     )
+
+
+def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max_failures,
+                 success_threshold, preset, pop_size, max_iter, max_nfev, target_fitness, x0,
+                 **params) -> IKResult:
+    """The paper's rule on goals (constraints only): runs until the goals' fitness is below
+    ``success_threshold`` or ``max_failures`` runs failed."""
+    from eosma.ik import goal_solve  # loaded with goals
+    from eosma.objectives import Problem
+    from eosma.objectives.goals import goal_table
+    from eosma.objectives.goals.layout import PLACING, TURNING
+    from eosma.objectives.goals.table import goal_values
+
+    listed = goal_solve.goal_list(chain, target, goals, mode, None)
+    if any(g.is_cost for g in listed):
+        raise ValueError(f"{algorithm} by the paper's rule takes constraint goals only (its run "
+                         "succeeds when the fitness falls below success_threshold); costs "
+                         "need method='EOSMA-LM'")
+    if x0 is not None:
+        check_turns(chain, real_array(x0, "x0"), "x0")
+    max_failures = int(_MAX_FAILURES.check(
+        MAX_FAILURES if max_failures is None else max_failures, "max_failures"))
+    success_threshold = _THRESHOLD.check(
+        SUCCESS_THRESHOLD if success_threshold is None else success_threshold,
+        "success_threshold")
+    scenario = "pose" if any(g.kind in TURNING for g in listed) else "position"
+    spec = get_algorithm(algorithm)
+    resolved = resolve(spec.name, scenario, preset=preset, pop_size=pop_size,
+                       max_iter=max_iter, **params)
+    preset = resolved.pop("preset")
+    settings = ({"pop_size": pop_size, "max_iter": max_iter, **params} if preset is not None
+                else {**params, "pop_size": resolved["pop_size"],
+                      "max_iter": resolved["max_iter"]})
+    problem = Problem.goals(chain, listed)
+    root, seed_value = seed_sequence(seed)
+    best: OptimizeResult | None = None
+    run_fitness: list[float] = []
+    nfev = 0
+    elapsed = 0.0
+    while True:
+        (child,) = root.spawn(1)
+        res = minimize(problem, spec.name, seed=np.random.default_rng(child), preset=preset,
+                       max_nfev=max_nfev, target_fitness=target_fitness, x0=x0, **settings)
+        nfev += res.nfev
+        elapsed += res.time_s
+        run_fitness.append(res.fun)
+        if best is None or res.fun < best.fun:
+            best = res
+        if res.fun < success_threshold or len(run_fitness) >= max_failures:
+            break
+    T, J = np.empty((3, 4)), np.empty((6, chain.dof))
+    fk_jacobian(chain.frames, chain.joint_types, best.x, T, J)
+    out = np.zeros((len(listed), 2))
+    table = goal_table(listed, chain.lower, chain.upper)
+    goal_values(table, best.x, T, J, chain.lower, chain.upper, out)
+    values = goal_solve.report(listed, out, success_threshold)
+    success = best.fun < success_threshold
+    reason = ("fitness below the success threshold" if success else
+              f"best fitness {best.fun:.3g} is not below {success_threshold:g} after "
+              f"{len(run_fitness)} runs")
+    position = [v.errors[0] for v in values if v.goal.kind in PLACING]
+    rotation = [v.errors[-1] for v in values if v.goal.kind in TURNING]
+    return IKResult(
+        q=best.x, success=success, reason=reason,
+        position_error=max(position, default=float("nan")), orientation_error=None,
+        rotation_error=max(rotation) if rotation else None, fitness=best.fun, nfev=nfev,
+        nit=best.nit, restarts=len(run_fitness) - 1, time_s=elapsed, method=spec.name,
+        mode="goals", seed=seed_value, within_limits=chain.within_limits(best.x),
+        history=best.history, run_fitness=run_fitness, kernel_time_s=elapsed,
+        settings={"method": spec.name, "mode": "goals", "preset": preset, **best.settings,
+                  "success_threshold": success_threshold, "max_failures": max_failures,
+                  "max_nfev": max_nfev, "target_fitness": target_fitness,
+                  "goals": [g.label for g in listed]},
+        goals=values)

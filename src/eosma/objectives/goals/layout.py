@@ -17,6 +17,8 @@ POSE, POSITION, ORIENTATION, AXIS, LOOK_AT = 1, 2, 3, 4, 5
 POSTURE, LIMIT_MARGIN, MANIPULABILITY = 11, 12, 13
 CONSTRAINT_ROWS = {POSE: 6, POSITION: 3, ORIENTATION: 3, AXIS: 3, LOOK_AT: 3}
 COSTS = (POSTURE, LIMIT_MARGIN, MANIPULABILITY)
+PLACING = (POSE, POSITION)  # constraints with a position error (m)
+TURNING = (POSE, ORIENTATION, AXIS, LOOK_AT)  # constraints with an angle error (rad)
 
 
 def width(n: int) -> int:

@@ -89,10 +89,11 @@ def cost_terms(table, q, T, J, lb, ub, grad, sharpness):
 
 
 @njit(cache=True, error_model="numpy")
-def goal_values(table, q, T, J, lb, ub, m, out):
+def goal_values(table, q, T, J, lb, ub, out):
     """Each goal's value at q into out (G, 2): a constraint's errors (as
     :func:`constraint_rows`), a cost's value in its own sense (a posture's distance², the
     margin, the manipulability)."""
+    m = stacked_rows(table)
     e = np.empty(max(m, 1))
     Je = np.empty((max(m, 1), q.shape[0]))
     grad = np.empty(q.shape[0])
