@@ -114,21 +114,9 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
                          q_ref=q_ref)
     root, seed_value = seed_sequence(seed)
 
-    best: OptimizeResult | None = None
-    run_fitness: list[float] = []
-    nfev = 0
-    elapsed = 0.0  # summed run times: numba's one-off kernel load is not a solve
-    while True:
-        (child,) = root.spawn(1)
-        res = minimize(problem, spec.name, seed=np.random.default_rng(child), preset=preset,
-                       max_nfev=max_nfev, target_fitness=target_fitness, x0=x0, **settings)
-        nfev += res.nfev
-        elapsed += res.time_s
-        run_fitness.append(res.fun)
-        if best is None or res.fun < best.fun:
-            best = res
-        if res.fun < success_threshold or len(run_fitness) >= max_failures:
-            break
+    best, run_fitness, nfev, elapsed = _runs(problem, spec.name, root, success_threshold,
+                                             max_failures, preset=preset, max_nfev=max_nfev,
+                                             target_fitness=target_fitness, x0=x0, **settings)
 
     T = chain.fk(best.x)
     position_error = distance(T[:3, 3], tgt.position)
@@ -159,6 +147,28 @@ def solve(chain: Chain, target, algorithm: str, *, mode: str | None = None, seed
                   "success_threshold": success_threshold, "max_failures": max_failures,
                   "max_nfev": max_nfev, "target_fitness": target_fitness},
     )
+
+
+def _runs(problem, algorithm: str, root, success_threshold: float, max_failures: int,
+          **keywords) -> tuple[OptimizeResult, list[float], int, float]:
+    """The paper's rule: runs of ``algorithm`` (each from its own child of ``root``) until
+    one's fitness is below ``success_threshold`` or ``max_failures`` ran. Returns the best
+    run, every run's fitness, the evaluations and the summed run times (numba's one-off
+    kernel load is not a solve)."""
+    best: OptimizeResult | None = None
+    run_fitness: list[float] = []
+    nfev = 0
+    elapsed = 0.0
+    while True:
+        (child,) = root.spawn(1)
+        res = minimize(problem, algorithm, seed=np.random.default_rng(child), **keywords)
+        nfev += res.nfev
+        elapsed += res.time_s
+        run_fitness.append(res.fun)
+        if best is None or res.fun < best.fun:
+            best = res
+        if res.fun < success_threshold or len(run_fitness) >= max_failures:
+            return best, run_fitness, nfev, elapsed
 
 
 def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max_failures,
@@ -194,21 +204,9 @@ def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max
                       "max_iter": resolved["max_iter"]})
     problem = Problem.goals(chain, listed)
     root, seed_value = seed_sequence(seed)
-    best: OptimizeResult | None = None
-    run_fitness: list[float] = []
-    nfev = 0
-    elapsed = 0.0
-    while True:
-        (child,) = root.spawn(1)
-        res = minimize(problem, spec.name, seed=np.random.default_rng(child), preset=preset,
-                       max_nfev=max_nfev, target_fitness=target_fitness, x0=x0, **settings)
-        nfev += res.nfev
-        elapsed += res.time_s
-        run_fitness.append(res.fun)
-        if best is None or res.fun < best.fun:
-            best = res
-        if res.fun < success_threshold or len(run_fitness) >= max_failures:
-            break
+    best, run_fitness, nfev, elapsed = _runs(problem, spec.name, root, success_threshold,
+                                             max_failures, preset=preset, max_nfev=max_nfev,
+                                             target_fitness=target_fitness, x0=x0, **settings)
     T, J = np.empty((3, 4)), np.empty((6, chain.dof))
     fk_jacobian(chain.frames, chain.joint_types, best.x, T, J)
     out = np.zeros((len(listed), 2))
