@@ -106,14 +106,15 @@ def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
 
 
 @njit(cache=True, error_model="numpy")
-def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
+def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors, sharpen=True):
     """Walk an exact solution q (in place) down the costs of ``table`` while every constraint
     holds to ``tol``: each trial moves ``step`` rad along −(I − J⁺J)·∇c (the cost gradient
     with the constraint rows' part taken out, joints at a limit held), then LM corrects it
     back to ``tol``; it is kept when it holds and costs less (the step doubles, at most
     0.5 rad), else the step halves. Stops below 1e-9 rad or after ``max_steps`` trials. With
     a LimitMargin, whose smooth stand-in sharpens, two more walks at 10× and 100× the
-    sharpness go on from there. Returns (the true cost, FK evaluations)."""
+    sharpness go on from there (unless ``sharpen`` is False: a short walk that only ranks).
+    Returns (the true cost, FK evaluations)."""
     n = q.shape[0]
     T = np.empty((3, 4))
     J = np.empty((6, n))
@@ -127,7 +128,7 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors):
     N = np.empty((n, n))
     levels = 1
     for k in range(table.shape[0]):
-        if table[k, KIND] == LIMIT_MARGIN:
+        if sharpen and table[k, KIND] == LIMIT_MARGIN:
             levels = 3
     evals = 0
     for level in range(levels):

@@ -120,9 +120,10 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
 def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, pool_kind,
                found, q_out, stats, errors):
     """The walks of the exact solutions in ``pool``: the ``budget[B_DESCENDED]`` least costly
-    walk a quarter of ``budget[B_DESCENT]`` steps each, then the :data:`FINALISTS` best of
-    those walk on for ``budget[B_DESCENT]`` more and are polished; the least costly goes to
-    q_out. Returns its start's kind."""
+    walk a quarter of ``budget[B_DESCENT]`` steps each (LimitMargin's stand-in unsharpened:
+    they only rank), then the :data:`FINALISTS` best of those walk on for
+    ``budget[B_DESCENT]`` more and are polished; the least costly goes to q_out. Returns its
+    start's kind."""
     walked = min(found, budget[B_DESCENDED])
     order = stable_argsort(pool_cost[:found])
     W = np.empty((walked, q_out.shape[0]))
@@ -130,7 +131,7 @@ def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, p
     for t in range(walked):
         copy_vec(W[t], pool[order[t]])
         c[t], evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol,
-                              max(budget[B_DESCENT] // 4, 1), errors)
+                              max(budget[B_DESCENT] // 4, 1), errors, False)
         stats[NFEV] += evals
     best = np.inf
     status = NOT_REACHED
@@ -138,7 +139,7 @@ def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, p
     for u in range(min(walked, FINALISTS)):
         t = ranked[u]
         cost, evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol, budget[B_DESCENT],
-                              errors)
+                              errors, True)
         stats[NFEV] += evals + _polish(frames, jtypes, W[t], lb, ub, table, m, tol, errors)
         if cost < best:
             best = cost
@@ -224,7 +225,7 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
         cost = 0.0
         if has_costs:
             cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
-                                  errors)
+                                  errors, True)
             stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
         if found == 0 or cost < best:
             best = cost
