@@ -65,10 +65,9 @@ BUDGET = {"pop_size": 16, "max_iter": 8, "max_failures": 1}  # MTDE needs 15
 MO_BUDGET = {"pop_size": 20, "max_iter": 10, "archive_size": 20}
 ROBOTS = ("paper7dof", "panda", "iiwa14")
 N_POSES = 20
-#: The cases of the test (tests/test_digests.py): EOSMA, a DE-family method, a swarm method,
-#: MOEOSMA and EOSMA-LM's single, batch and path solves.
-SUBSET = ("s1/EOSMA", "s2/EOSMA", "minimize/EOSMA", "s1/L-SHADE", "s2/L-SHADE", "s1/PSO",
-          "s2/PSO", "pareto/MOEOSMA", "lm/paper7dof/position", "lm/paper7dof/single",
+#: The cases of the test (tests/test_digests.py): EOSMA, MOEOSMA and EOSMA-LM's single, batch
+#: and path solves (each other algorithm costs the cold suite a compile; the script covers them).
+SUBSET = ("s1/EOSMA", "s2/EOSMA", "pareto/MOEOSMA", "lm/paper7dof/position", "lm/paper7dof/single",
           "lm/paper7dof/x0", "lm/paper7dof/q_ref", "lm/paper7dof/batch", "lm/paper7dof/path",
           "lm/panda/single")
 

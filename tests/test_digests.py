@@ -2,10 +2,11 @@
 a representative subset recomputed in portable mode, whose code generation gives the same bits
 on every x86-64 CPU, must match the committed ones bit for bit.
 
-The subset (the script's ``SUBSET``): EOSMA (scenarios 1 and 2, ``minimize``), L-SHADE (the
-DE family), PSO (a swarm), MOEOSMA's Pareto front and EOSMA-LM's single solves (plain, from
-``x0``, towards ``q_ref``), batch and path on paper7dof, and a Panda solve. The script checks
-all of them (every algorithm of the registry, MOEOSMA-LM, three arms):
+The subset (the script's ``SUBSET``): EOSMA (scenarios 1 and 2), MOEOSMA's Pareto front
+and EOSMA-LM's single solves (plain, from ``x0``, towards ``q_ref``), batch and path on
+paper7dof, and a Panda solve: each further algorithm would cost a cold suite one more
+compile. The script checks all of them (every algorithm of the registry, MOEOSMA-LM,
+three arms):
 ``python benchmarks/digests.py --check tests/data/digests.json``.
 """
 

@@ -64,7 +64,7 @@ def test_the_eosma_phase_reaches_what_the_random_starts_missed():
     assert "global" in found  # one random start (after the named ones) missed some of them
 
 
-@pytest.mark.parametrize("method", ["EOSMA", "L-SHADE"])
+@pytest.mark.parametrize("method", ["EOSMA", "DE"])
 def test_paper_methods_solve_constraint_goals_by_their_rule(method):
     arm = get_robot("iiwa14")
     rng = np.random.default_rng(8)
