@@ -34,8 +34,9 @@ def solve_ik(robot: str | Chain, target=None, *, method: str = DEFAULT,
 
     ``goals`` (:mod:`eosma.goals`; the target, if any, is a Pose or Position constraint
     ahead of them, ``q_ref`` a Displacement cost): the constraints hold to ``tol`` or the
-    solve fails, and the costs are minimised over ``exact_solutions`` (16) exact solutions,
-    each walked down its cost in the constraints' null space (:mod:`eosma.ik.goal_solve`);
+    solve fails, and the costs are minimised over ``exact_solutions`` (32) exact solutions,
+    the least costly walked down the costs in the constraints' null space
+    (:mod:`eosma.ik.goal_solve`);
     ``res.goals`` gives each goal's value at the answer.
 
     Any other name runs that algorithm by the paper's rule (:mod:`eosma.ik.paper_rule`):
