@@ -78,7 +78,7 @@ def settings_of(spec: ExperimentSpec) -> SolveSettings:
                          max_iter=spec.iterations, max_failures=spec.max_failures,
                          success_threshold=spec.success_threshold, metric=spec.metric,
                          seed=spec.seed, archive_size=spec.archive_size,
-                         ref=spec.ref, budget=spec.budget, urdf=spec.urdf)
+                         ref=spec.ref, budget=spec.budget, urdf=spec.urdf, goals=spec.goals)
 
 
 def all_tasks(spec: ExperimentSpec, targets: np.ndarray) -> list[Task]:

@@ -20,6 +20,11 @@ A TOML spec (every key but ``mode`` and ``algorithms`` optional)::
     metric = "euler"             # or "geodesic" (pose mode)
     algorithms = ["EOSMA", "SMA"]    # or tables: [[algorithms]] name, label, params
 
+    [[goals]]                    # goals beside each target (a Position or Pose constraint),
+    kind = "Axis"                # as in ``eosma solve --goals FILE``: here the tool's z axis
+    local_axis = [0, 0, 1]       # points down, its roll free (mode = "position")
+    direction = [0, 0, -1]
+
     [targets]
     count = 100                  # random targets (FK of uniform random joints) ...
     seed = 7                     # ... from this seed (default: the spec seed)
@@ -65,6 +70,7 @@ from eosma.bench.spec_items import (
     check_keys,
     integer,
     number,
+    parse_goals,
 )
 from eosma.objectives import BIOBJECTIVE as MULTIOBJECTIVE
 from eosma.objectives import METRICS, MODES
@@ -76,9 +82,10 @@ PAPER_BUDGET = {**TABLE3, MULTIOBJECTIVE: MO_BUDGET}
 BUDGETS = ("iterations", "nfev")  # the paper's N and T for all; or equal evaluations N·T
 _TOP_KEYS = ("name", "robot", "urdf", "base_link", "tip_link", "urdf_sha256", "mode",
              "targets", "algorithms", "runs", "pop_size", "max_iter", "budget",
-             "success_threshold", "max_failures", "metric", "seed", "archive_size", "ref")
+             "success_threshold", "max_failures", "metric", "seed", "archive_size", "ref",
+             "goals")
 # keys of single-objective specs only, and of bi-objective ones only
-_SO_KEYS = ("success_threshold", "max_failures", "budget")
+_SO_KEYS = ("success_threshold", "max_failures", "budget", "goals")
 _MO_KEYS = ("archive_size", "ref")
 _TARGET_KEYS = ("count", "seed", "file", "pose", "values")
 T = TypeVar("T")
@@ -129,6 +136,7 @@ class ExperimentSpec:
     ref: tuple[float, float] | None = None
     budget: str = "iterations"
     urdf: UrdfSource | None = None
+    goals: tuple[dict[str, Any], ...] = field(default=(), hash=False)
     notes: tuple[str, ...] = field(default=(), compare=False, repr=False)
 
     @property
@@ -179,6 +187,9 @@ class ExperimentSpec:
             if self.targets.single_pose:
                 raise SpecError("targets.pose / targets.values are for mode = \"biobjective\"; "
                                 "give a count or a file")
+        if self.goals != ():  # a given list, even an empty one, is checked
+            object.__setattr__(self, "goals", parse_goals(
+                self.goals, self.chain(), self.mode, [a.method for a in self.algorithms]))
         n_targets = 1 if self.targets.single_pose else self.targets.count
         if n_targets is not None:
             check_size(self, n_targets)
@@ -251,6 +262,8 @@ class ExperimentSpec:
                     "ref": list(self.hv_ref), "seed": self.seed}
         if self.budget != "iterations":
             extra["budget"] = self.budget
+        if self.goals:
+            extra["goals"] = [dict(g) for g in self.goals]
         return {"name": self.name, "robot": self.robot, **extra, "mode": self.mode,
                 "targets": self.targets.to_dict(),
                 "algorithms": [a.to_dict() for a in self.algorithms], "runs": self.runs,
@@ -285,7 +298,8 @@ class ExperimentSpec:
             raise SpecError("targets must be a table with count, seed or file")
         check_keys(raw_targets, _TARGET_KEYS, "targets")
         fields = {k: data[k] for k in ("robot", "runs", "pop_size", "max_iter", "max_failures",
-                                       "metric", "seed", "archive_size", "ref", "budget")
+                                       "metric", "seed", "archive_size", "ref", "budget",
+                                       "goals")
                   if k in data}
         fields.update(_urdf_fields(data, base_dir))
         if "success_threshold" in data:

@@ -172,3 +172,32 @@ class TargetSpec:
             return {"pose": self.pose,
                     "values": None if self.values is None else list(self.values)}
         return {"count": self.count, "seed": self.seed, "file": self.file}
+
+
+def parse_goals(raw: Any, chain, mode: str, methods: Sequence[str]) -> tuple[dict, ...]:
+    """A spec's ``goals`` (a list of tables, TOML ``[[goals]]``, as in ``eosma solve --goals``)
+    checked for ``chain`` and canonical (:func:`~eosma.objectives.goals.mapping.goal_mapping`).
+    Every target is then a ``Position`` (mode ``"position"``) or ``Pose`` constraint beside
+    them; a cost needs methods with the ``goals`` capability, a constraint ``constraints``."""
+    from eosma.ik.methods import get_ik_method, ik_method_names
+    from eosma.objectives import BIOBJECTIVE
+    from eosma.objectives.goals.mapping import goal_from_mapping, goal_mapping
+
+    if mode == BIOBJECTIVE:
+        raise SpecError('goals are for single-objective specs, not mode = "biobjective"')
+    if not isinstance(raw, list | tuple) or not raw:
+        raise SpecError('goals must be a non-empty list of tables, e.g. [[goals]] kind = "Axis" '
+                        "local_axis = [0, 0, 1] direction = [0, 0, -1]")
+    try:
+        goals = [goal_from_mapping(entry, f"goals[{i}]", chain.dof, chain.lower, chain.upper)
+                 for i, entry in enumerate(raw)]
+    except ValueError as exc:
+        raise SpecError(str(exc)) from None
+    need = "goals" if any(g.is_cost for g in goals) else "constraints"
+    for name in methods:
+        caps = get_ik_method(name).capabilities
+        if need not in caps and "goals" not in caps:
+            what = "costs" if need == "goals" else "constraint goals"
+            raise SpecError(f"{name} does not take {what}; methods that do: "
+                            f"{', '.join(ik_method_names(capability=need))}")
+    return tuple(goal_mapping(g) for g in goals)

@@ -8,7 +8,7 @@ import os
 import signal
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
@@ -40,9 +40,20 @@ class SolveSettings:
     ref: tuple[float, float] | None = None
     budget: str = "iterations"
     urdf: UrdfSource | None = None
+    goals: tuple[dict[str, Any], ...] = field(default=(), hash=False)
 
     def chain(self):
         return _chain(self.robot, self.urdf)
+
+    def goal_objects(self) -> list | None:
+        """The spec's goals (:mod:`eosma.goals`) for ``solve_ik``, or None without any."""
+        if not self.goals:
+            return None
+        from eosma.objectives.goals.mapping import goal_from_mapping
+
+        chain = self.chain()
+        return [goal_from_mapping(g, f"goals[{i}]", chain.dof, chain.lower, chain.upper)
+                for i, g in enumerate(self.goals)]
 
 
 @dataclass(frozen=True)
@@ -87,7 +98,7 @@ def warm_up(settings: SolveSettings, methods: tuple[str, ...]) -> None:
             ik = get_ik_method(method)
             call = ik.study_call({**_spec_settings(settings, 0), "max_failures": 1,
                                   "max_iter": 1}, {})
-            solve_ik(chain, target, method=method, **call)
+            solve_ik(chain, target, method=method, goals=settings.goal_objects(), **call)
 
 
 def _spec_settings(settings: SolveSettings, seed) -> dict[str, Any]:
@@ -144,7 +155,8 @@ def run_task(settings: SolveSettings, task: Task) -> dict[str, Any]:
     seed = task_seed(settings.seed, task.label, task.target_index, task.run)
     call = study_call(settings, task.method, dict(task.params), seed)
     t0 = time.perf_counter()
-    res = solve_ik(settings.chain(), task.target, method=task.method, **call)
+    res = solve_ik(settings.chain(), task.target, method=task.method,
+                   goals=settings.goal_objects(), **call)
     task_time = time.perf_counter() - t0
     return {
         "algorithm": task.label, "target": task.target_index, "run": task.run,

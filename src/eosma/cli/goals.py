@@ -11,8 +11,6 @@ and the file's goals in its order, then the costs. Options are in ``--length-uni
 from __future__ import annotations
 
 import argparse
-import inspect
-import json
 import math
 from pathlib import Path
 
@@ -180,42 +178,15 @@ def _entries(path: str) -> list:
     return data
 
 
-def _kinds() -> dict[str, type]:
-    from eosma.objectives.goals import KINDS
-
-    return {k.__name__.lower(): k for k in KINDS}
-
-
 def _file_goal(entry, where: str, chain):
     """One goal of a goals file, checked for ``chain``."""
-    kinds = _kinds()
-    names = ", ".join(k.__name__ for k in kinds.values())
-    if not isinstance(entry, dict):
-        raise InputError(f"{where} is {json.dumps(entry)[:40]}, not a table; give kind = one of "
-                         f"{names} and its keys")
-    kind = entry.get("kind")
-    if kind is None:
-        raise InputError(f"{where} has no kind; give kind = one of {names}")
-    cls = kinds.get(kind.lower()) if isinstance(kind, str) else None
-    if cls is None:
-        raise InputError(f"{where}: unknown kind {kind!r}; the kinds are {names}")
-    params = inspect.signature(cls).parameters
-    keys = {k: v for k, v in entry.items() if k != "kind"}
-    unknown = [k for k in keys if k not in params]
-    if unknown:
-        raise InputError(f"{where} ({cls.__name__}): unknown key {unknown[0]!r}; "
-                         f"{cls.__name__} takes {', '.join(params)}")
-    missing = [k for k, p in params.items() if p.default is inspect.Parameter.empty
-               and k not in keys]
-    if missing:
-        raise InputError(f"{where} ({cls.__name__}) needs {' and '.join(missing)}; "
-                         f"{cls.__name__} takes {', '.join(params)}")
+    from eosma.objectives.goals.mapping import goal_from_mapping
+
     try:
-        goal = cls(**keys)
-        goal.encode(chain.dof, chain.lower, chain.upper)
-    except (ValueError, TypeError) as exc:
-        raise InputError(f"{where} ({cls.__name__}): {exc} (lengths in m, angles in rad)") \
-            from None
+        goal = goal_from_mapping(entry, where, chain.dof, chain.lower, chain.upper)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    cls = type(goal)
     position = {"Position": lambda g: g.p, "Pose": lambda g: g.T[:3, 3]}.get(cls.__name__)
     if position is not None:
         distance = float(distances(position(goal), chain.frames[0, :, 3]))
