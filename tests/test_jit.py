@@ -117,7 +117,7 @@ def test_inner_helpers_compile_without_python_entries_and_python_may_still_call_
 
 
 def test_a_helper_given_constants_and_variables_compiles_once():
-    """numba specializes a function on each constant argument; an inner helper does not, so
+    """numba specializes a function on each constant argument; eosma's kernels do not, so
     ``n = 0`` before a loop and a count after it, or a flag given as True and as False, share
     one compile, with the same results as the constants give."""
     code = """if True:
@@ -129,18 +129,24 @@ def test_a_helper_given_constants_and_variables_compiles_once():
         def scaled(x, k, negate):
             return -x * k if negate else x * k
 
+        @jit.njit(cache=False)
+        def shifted(x, k, negate):  # a kernel Python may call: the same for calls from kernels
+            return -x - k if negate else x + k
+
         @njit
         def calls(x, n):
             count = 0
-            total = scaled(x, count, False)
+            total = scaled(x, count, False) + shifted(x, count, False)
             for i in range(n):
                 count += 1
-            return total + scaled(x, 3, True) + scaled(x, count, False) + scaled(x, n, True)
+            return (total + scaled(x, 3, True) + scaled(x, count, False) + scaled(x, n, True)
+                    + shifted(x, 3, True) + shifted(x, n, True))
 
         print(calls(2.0, 4), len(scaled.signatures), scaled.signatures[0],
-              type(pickle.loads(pickle.dumps(scaled.dispatcher))).__name__)
+              type(pickle.loads(pickle.dumps(scaled.dispatcher))).__name__,
+              len(shifted.signatures))
     """
-    assert _run(code) == "-6.0 1 (float64, int64, bool) HelperDispatcher"
+    assert _run(code) == "-15.0 1 (float64, int64, bool) HelperDispatcher 1"
 
 
 @pytest.mark.slow
@@ -167,3 +173,31 @@ def test_eosmas_own_python_code_never_calls_an_inner_helper():
         print(len(inner) > 20, [k.__qualname__ for k in inner if k._python_entry is not None])
     """
     assert _run(code) == "True []"
+
+
+@pytest.mark.slow
+def test_the_goal_solver_compiles_once_for_single_solves_batches_and_paths():
+    """A single goal solve, a batch and a path share one compile of each goal kernel: every
+    goal table reaches them read-only (a path's too, its Displacement rows written through a
+    second view), and constants do not specialize them."""
+    code = """if True:
+        import numpy as np
+        from eosma import get_robot, goals, solve_ik, solve_ik_batch, solve_path
+        from eosma._tiers import compiled_only
+        from eosma.ik import goal_lm, goal_solver
+        from eosma.objectives.goals import table
+
+        arm = get_robot("panda")
+        rng = np.random.default_rng(0)
+        P = np.array([arm.fk(arm.random_q(rng))[:3, 3] for _ in range(3)])
+        down = [goals.Axis([0, 0, 1], [0, 0, -1], cone=0.5)]
+        with compiled_only():
+            solve_ik(arm, P[0], goals=down, seed=0)
+            solve_ik(arm, arm.fk(arm.random_q(rng)), goals=[goals.Manipulability()], seed=0)
+            solve_ik_batch(arm, P, goals=down, seed=0)
+            solve_path(arm, P, q0=arm.random_q(rng), goals=down, seed=0)
+        kernels = (goal_solver.solve_goals, goal_solver.solve_goals_global, goal_lm.descend,
+                   goal_lm.converge_goals, table.constraint_rows, table.cost_terms)
+        print(*(len(k.signatures) for k in kernels))
+    """
+    assert _run(code) == "1 1 1 1 1 1"

@@ -24,9 +24,11 @@ the FK and the IK kernels). numba's dispatcher for an inner one would crash the
 interpreter if Python called it, so it stays a :class:`Kernel` in every namespace: kernels
 compile against the wrapper-less dispatcher (``_numba_type_``), and a call from Python goes to
 a second dispatcher with the wrappers, compiled on that first call and not cached (tests and
-debugging call helpers so; solves never do). An inner kernel's dispatcher also types a call
-by its arguments' types, not their constant values (:func:`_helper_dispatcher`), so that it
-compiles once however it is called.
+debugging call helpers so; solves never do). Every kernel's dispatcher, inner or not, types a
+call from another kernel by its arguments' types, not their constant values
+(:func:`_helper_dispatcher`), so that it compiles once however it is called: the goal solver's
+kernels, given ``False`` by one caller and a flag by another, or 10 and a count, compiled
+four or five times each before.
 """
 
 from __future__ import annotations
@@ -76,8 +78,7 @@ class Kernel:
         if self.inner:  # numba's own options, if not in its type stubs
             options.update(no_cpython_wrapper=True, no_cfunc_wrapper=True)
         self.dispatcher = numba.njit(**options)(self.py_func)
-        if self.inner:
-            self.dispatcher.__class__ = _helper_dispatcher()
+        self.dispatcher.__class__ = _helper_dispatcher()  # one compile for any constants
 
     def compiled(self) -> Any:
         """The numba dispatcher that Python may call (numba loaded on first use)."""

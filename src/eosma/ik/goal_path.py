@@ -39,15 +39,17 @@ def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None
     count = None if poses is not None else len(goals)
     table, labels, bad, cost = tables(chain, poses, goals, mode,
                                       np.zeros((count or len(np.asarray(poses)), chain.dof)))
-    table = table.copy()  # writable: each waypoint's Displacement row is set in the kernel
+    writable = table.copy()  # each waypoint's Displacement row is set in the kernel ...
+    table = writable.view()
+    table.setflags(write=False)  # ... which reads it through this read-only view
     k = table.shape[0]
     root, seed_value = root_words(seed)
     starts = 78 if max_failures is None else int(max_failures)
     Q = np.full((k, chain.dof), np.nan)
     S = np.zeros((k, gs.N_STATS))
     E = np.zeros((k, table.shape[1], 2))
-    gs.track_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, tol, start,
-                   named(chain), root, _budget(starts, 1, GLOBAL_STARTS, 1), Q, S, E)
+    gs.track_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, writable,
+                   tol, start, named(chain), root, _budget(starts, 1, GLOBAL_STARTS, 1), Q, S, E)
     constraint = ~np.array(cost)
     values = np.where(constraint[None, :], E.max(axis=2), E[:, :, 0])
     ok_target = np.array([b is None for b in bad])

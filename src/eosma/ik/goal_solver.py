@@ -271,8 +271,11 @@ def solve_goals_pending(frames, jtypes, lb, ub, tables, tol, root, first_index, 
 
 
 @njit(cache=True, error_model="numpy")
-def track_goals(frames, jtypes, lb, ub, tables, tol, q0, named, root, budget, Q, S, E):
-    """A path of goal tables (K, G, W), writable, whose last goal is a Displacement: waypoint
+def track_goals(frames, jtypes, lb, ub, tables, writable, tol, q0, named, root, budget, Q, S,
+                E):
+    """A path of goal tables (K, G, W) whose last goal is a Displacement, given read-only (as
+    every other goal kernel takes them, so that they compile once for all) and as a writable
+    view of the same memory: waypoint
     k starts from the answer to k − 1 (k = 0 from q0), which its Displacement row is set to,
     so each answer is the solution closest to the previous one that the walk reaches; the
     random starts and the EOSMA phase run only where that start fails. After a waypoint not
@@ -284,7 +287,7 @@ def track_goals(frames, jtypes, lb, ub, tables, tol, q0, named, root, budget, Q,
     for k in range(tables.shape[0]):
         table = tables[k]
         for j in range(n):
-            table[last, VEC + j] = prev[j]
+            writable[k, last, VEC + j] = prev[j]
         m, has_costs = _table_shape(table)
         solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, prev, named, root, k,
                     budget, Q[k], S[k], E[k])
