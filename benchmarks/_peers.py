@@ -3,8 +3,9 @@
 ``make_rtb(name)``: Robotics Toolbox for Python's C++ ``ik_LM`` (Chan's method) on the robot's
 ``ets()``. ``make_tracik(name)``: TRAC-IK through the ``pytracik`` wheel (KDL + NLopt, "Speed").
 Robots: ``paper7dof``, ``panda``, ``iiwa14`` (the toolbox builds them from the DH numbers of
-``DH`` below, which are eosma's) and ``xarm7`` (UFactory xArm 7, ``data/xarm7.urdf``,
-for eosma, the toolbox and TRAC-IK alike). TRAC-IK reads a URDF string: for ``panda`` and
+``DH`` below, which are eosma's), ``xarm7`` (UFactory xArm 7, ``data/xarm7.urdf``) and
+``ur5`` (Universal Robots UR5, 6 joints, ``data/ur5.urdf``), the URDF arms for eosma, the toolbox
+and TRAC-IK alike. TRAC-IK reads a URDF string: for ``panda`` and
 ``iiwa14`` the URDFs of ``tests/data`` (iiwa plus its 0.045 m media flange, added here), for
 ``paper7dof`` a URDF written from eosma's chain. In every URDF given to TRAC-IK each ``<limit>``
 gets ``effort``/``velocity`` and eosma's joint limits, and after construction the limits are set
@@ -82,26 +83,31 @@ def _rtb_robot(spec: dict):
     kwargs = {"tool": SE3.Tz(spec["tool_z"])} if spec["tool_z"] else {}
     return rtb.DHRobot(links, **kwargs)
 
-ROBOTS = ("paper7dof", "panda", "iiwa14", "xarm7")
+ROBOTS = ("paper7dof", "panda", "iiwa14", "xarm7")  # the race's; "ur5" on request
 HERE = Path(__file__).resolve().parent
 XARM7_URDF = HERE / "data" / "xarm7.urdf"
+UR5_URDF = HERE / "data" / "ur5.urdf"
+# the URDF arms: (file, base link, tip link)
+URDF_ARMS = {"xarm7": (XARM7_URDF, "link_base", "link_eef"),
+             "ur5": (UR5_URDF, "base_link", "tool0")}
 _TESTS_DATA = HERE.parent / "tests" / "data"
 # TRAC-IK's (URDF file, base link, tip link); None: the URDF is written from eosma's chain
 TRACIK_CHAINS: dict[str, tuple[Path | None, str, str]] = {
     "paper7dof": (None, "base", "tip"),
     "panda": (_TESTS_DATA / "panda_arm.urdf", "panda_link0", "panda_link8"),  # link8 = flange
     "iiwa14": (_TESTS_DATA / "lbr_iiwa.urdf", "lbr_iiwa_link_0", "lbr_iiwa_link_ee"),
-    "xarm7": (XARM7_URDF, "link_base", "link_eef"),
+    **URDF_ARMS,
 }
 IIWA_FLANGE = 0.045  # m, lbr_iiwa_link_7 → media flange (eosma's d7 = 0.081 + 0.045)
 
 
 def get_chain(name: str):
-    """eosma's chain of ``name``: a built-in robot, or the xArm 7 URDF."""
-    if name == "xarm7":
+    """eosma's chain of ``name``: a built-in robot, or a URDF arm (xArm 7, UR5)."""
+    if name in URDF_ARMS:
         from eosma.kinematics.urdf import load_urdf
 
-        return load_urdf(XARM7_URDF, base_link="link_base", tip_link="link_eef", name="xarm7")
+        path, base, tip = URDF_ARMS[name]
+        return load_urdf(path, base_link=base, tip_link=tip, name=name)
     from eosma import get_robot
 
     return get_robot(name)
@@ -172,8 +178,9 @@ def rtb_ets(name: str):
     import roboticstoolbox as rtb
     from roboticstoolbox.models.URDF.URDFRobot import URDF_file
 
-    elinks, robot_name, _ = URDF_file(XARM7_URDF)
-    return rtb.Robot(elinks, name=robot_name).ets(start="link_base", end="link_eef")
+    path, base, tip = URDF_ARMS[name]
+    elinks, robot_name, _ = URDF_file(path)
+    return rtb.Robot(elinks, name=robot_name).ets(start=base, end=tip)
 
 
 def make_rtb(name: str, *, tol: float = 1e-20, slimit: int = 100, ilimit: int = 30,

@@ -17,12 +17,14 @@ targets are the FK of uniform random joints inside the limits (child 0 of
   (manipulability) and Distance (its distance mode is closeness to the seed, so it is given
   the mid-range joints as seed; scored by LimitMargin) at eps 1e-9 and 5 ms, scored alike.
   "At least the best" allows 1e-9 relative: a walk's answer holds the constraints to 1e-9,
-  which moves a flat optimum's value by about that much.
+  which moves a flat optimum's value by about that much; also given at 1e-6 relative, for
+  isolated solutions (a 6-joint arm's exact pose), where a 1e-9 pose error moves the joints,
+  hence the value, by more near a singularity.
 
 Run (from the repository root, in the venv of :mod:`_peers` with ``pin`` added)::
 
     /work/venv-bench/bin/python benchmarks/bench_goals.py [--poses 300] [--cost-poses 100] \\
-        [--robots panda,iiwa14,xarm7] [--json FILE]
+        [--robots panda,iiwa14,xarm7,ur5] [--json FILE]
 """
 
 from __future__ import annotations
@@ -140,7 +142,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
     for label, goal, value, tracik_mode, seed_q in modes:
         tracik = _peers.make_tracik(name, solve_type=tracik_mode)
         solve_ik(chain, targets[0], goals=[goal], seed=0)
-        ok = wins = 0
+        ok = wins = near = 0
         times, ratios, trac = [], [], {"ok": 0, "times": [], "values": [], "ours": []}
         rng = np.random.default_rng(seeds[0])
         for i, (T, s) in enumerate(zip(targets, seeds, strict=True)):
@@ -154,6 +156,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
                                     for j in range(n_random)) if r.success]
             best = max(value(chain, q) for q in others)
             wins += good and value(chain, res.q) >= best * (1 - 1e-9)
+            near += good and value(chain, res.q) >= best * (1 - 1e-6)
             ratios.append(value(chain, res.q) / best if best > 0 else np.nan)
             q_seed = seed_q if seed_q is not None else chain.random_q(rng)
             t0 = time.perf_counter()
@@ -166,6 +169,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
         m = len(targets)
         tv, to = np.array(trac["values"]), np.array(trac["ours"])
         row = {"robot": name, "cost": label, "success": ok / m, "beats_random": wins / m,
+               "beats_random_1e-6": near / m,
                "median_ratio_to_best_random": float(np.nanmedian(ratios)),
                "worst_ratio_to_best_random": float(np.nanmin(ratios)),
                "median_ms": 1e3 * float(np.median(times)),
@@ -175,7 +179,8 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
                "eosma_over_tracik_value": float(np.median(to / tv)) if tv.size else None}
         out.append(row)
         print(f"{name:9s} {label:15s} success {ok}/{m}, ≥ best of {n_random} random exact "
-              f"{wins}/{m} (ratio median {row['median_ratio_to_best_random']:.3f}, worst "
+              f"{wins}/{m} (1e-6 relative: {near}/{m}; ratio median "
+              f"{row['median_ratio_to_best_random']:.3f}, worst "
               f"{row['worst_ratio_to_best_random']:.3f}), "
               f"{stats(times)} | TRAC-IK {tracik_mode}: {trac['ok']}/{m} at 1e-9, "
               f"{stats(trac['times'])}, eosma/TRAC-IK value (where both exact) "
@@ -184,7 +189,7 @@ def run_costs(name, chain, fk, targets, seeds, n_random, out):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--robots", default="panda,iiwa14,xarm7")
+    ap.add_argument("--robots", default="panda,iiwa14,xarm7,ur5")
     ap.add_argument("--poses", type=int, default=300)
     ap.add_argument("--cost-poses", type=int, default=100)
     ap.add_argument("--random-solutions", type=int, default=200)
