@@ -176,3 +176,39 @@ def test_unreachable_goals_fail_with_the_goal_named():
 def test_bad_goals_are_refused_clearly(call, error, text):
     with pytest.raises(error, match=text):
         call(get_robot("panda"))
+
+
+def test_joints_of_more_than_a_turn_take_their_cheapest_copy():
+    """A joint whose range spans more than a turn reaches each pose at q_j + 2πk, which no walk
+    moves to: the answer is the copy of least cost (closest to the middle for LimitMargin, to
+    q̄ for Posture), whatever copy its start landed on."""
+    import dataclasses
+
+    base = get_robot("iiwa14")
+    wide = np.array([0, 2, 4, 6])
+    lower, upper = base.lower.copy(), base.upper.copy()
+    lower[wide], upper[wide] = -2 * np.pi, 2 * np.pi  # as the xArm 7's and a UR5's joints
+    chain = dataclasses.replace(base, lower=lower, upper=upper)
+    rng = np.random.default_rng(11)
+    q_bar = chain.random_q(rng)
+
+    def turned(q, j, k):
+        r = q.copy()
+        r[j] += 2 * np.pi * k
+        return r if lower[j] <= r[j] <= upper[j] else None
+
+    def margin(q):
+        return np.min(np.minimum(q - lower, upper - q) / (upper - lower))
+
+    def distance(q):
+        return float(np.sum((q - q_bar) ** 2))
+
+    for i, T in enumerate(_targets(chain, 12, 6)):
+        for goal, better in ((goals.LimitMargin(), lambda a, b: margin(a) > margin(b) + 1e-12),
+                             (goals.Posture(q_bar), lambda a, b: distance(a) < distance(b))):
+            res = solve_ik(chain, T, goals=[goal], seed=i)
+            assert res.success, res.reason
+            for j in wide:
+                for k in (-1, 1):
+                    other = turned(res.q, j, k)
+                    assert other is None or not better(other, res.q), (i, goal, j, k)

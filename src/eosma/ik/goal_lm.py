@@ -9,7 +9,7 @@ import numpy as np
 
 from eosma._jit import njit
 from eosma._loops import copy_vec
-from eosma.kinematics._kernels import fk_jacobian
+from eosma.kinematics._kernels import REVOLUTE, fk_jacobian
 from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
@@ -198,3 +198,33 @@ def _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, sharpness, step, 
                 continue
         step *= 0.5
     return evals
+
+
+@njit(cache=True, error_model="numpy", inner=True)
+def best_turns(jtypes, q, lb, ub, table, T, J, g):
+    """The cheapest full-turn copy of the exact solution q (in place), joint by joint: a
+    revolute joint whose range spans more than a turn reaches the same pose at q_j + 2πk, and
+    no walk moves it there, so each such k inside the limits is tried, the joints in order,
+    each keeping the k of least cost (exact for LimitMargin, Posture and Displacement, which
+    part by joint; Manipulability and the constraints do not change). T, J: q's FK and
+    Jacobian, the same for every copy. Returns the cost (sharpness 0: the true one)."""
+    c = cost_terms(table, q, T, J, lb, ub, g, 0.0)
+    turn = 2.0 * np.pi
+    for j in range(q.shape[0]):
+        if jtypes[j] != REVOLUTE or ub[j] - lb[j] <= turn:
+            continue
+        base = q[j]
+        best = base
+        for k in range(int(np.ceil((lb[j] - base) / turn)),
+                       int(np.floor((ub[j] - base) / turn)) + 1):
+            if k == 0:
+                continue
+            q[j] = base + k * turn
+            if not lb[j] <= q[j] <= ub[j]:
+                continue
+            c_k = cost_terms(table, q, T, J, lb, ub, g, 0.0)
+            if c_k < c:
+                c = c_k
+                best = q[j]
+        q[j] = best
+    return c

@@ -8,7 +8,8 @@ random starts; :func:`eosma.ik._solver.attempt_stream` gives attempt a its strea
 target's answer depends only on the seed, the goals and its index). Without costs the first
 start whose constraints all reach ``tol`` ends the search. With costs the search goes on until
 ``budget[B_EXACT]`` exact solutions are in hand (or the starts run out); the
-``budget[B_DESCENDED]`` least costly of them walk a short way down the costs
+``budget[B_DESCENDED]`` least costly of them (each first moved to its cheapest full-turn
+copy, :func:`~eosma.ik.goal_lm.best_turns`) walk a short way down the costs
 (:func:`~eosma.ik.goal_lm.descend`), the two best of those walk on to the end, and the least
 costly is returned. An LM start is cheap beside a walk, and exact solutions land
 on the self-motion branches with unequal odds, so many starts find the best branch more often
@@ -35,7 +36,7 @@ from eosma.ik._solver import (
     _row,
     attempt_stream,
 )
-from eosma.ik.goal_lm import converge_goals, descend
+from eosma.ik.goal_lm import best_turns, converge_goals, descend
 from eosma.kinematics._kernels import ChainArrays, fk_jacobian
 from eosma.objectives.dispatch import IK_GOALS
 from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, MANIPULABILITY, POSTURE, VEC
@@ -103,9 +104,9 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
             status = kind
             found = 1
             break
-        copy_vec(pool[found], q)
         fk_jacobian(frames, jtypes, q, T, J)
-        pool_cost[found] = cost_terms(table, q, T, J, lb, ub, g, 0.0)
+        pool_cost[found] = best_turns(jtypes, q, lb, ub, table, T, J, g)
+        copy_vec(pool[found], q)
         pool_kind[found] = kind
         found += 1
         if found == pool.shape[0]:
@@ -199,6 +200,9 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
                np.int64(0))
     q = np.empty(n)
     st = np.empty(4, dtype=np.uint64)
+    T = np.empty((3, 4))
+    J = np.empty((6, n))
+    g = np.empty(n)
     X0 = np.empty((budget[B_POP], n))
     found = int(stats[EXACT])
     best = stats[COST] if found > 0 else np.inf
@@ -224,6 +228,8 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
             continue
         cost = 0.0
         if has_costs:
+            fk_jacobian(frames, jtypes, q, T, J)
+            best_turns(jtypes, q, lb, ub, table, T, J, g)
             cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
                                   errors, True)
             stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
