@@ -29,6 +29,7 @@ ALLOWED = {
             "precompile", "goals", "root"},
     "goals": {"objectives"},  # eosma.goals: the goal kinds, for users
     "root": {"kinematics", "objectives", "optim", "ik", "goals"},
+    "__main__": {"cli"},  # python -m eosma: the command line
 }
 MAX_FILE_LINES = 400  # a source file stays under this (CONTRIBUTING.md, house rules)
 MAX_FUNCTION_LINES = 120  # and a function

@@ -34,3 +34,26 @@ def test_building_the_robots_runs_no_compiled_code():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "[]"
+
+
+def test_python_m_eosma_is_the_eosma_command():
+    """``python -m eosma`` runs :func:`eosma.cli.main`: its version line, a command's output
+    and a bad input's exit status 2 are the command's."""
+    def run(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run([sys.executable, "-m", "eosma", *args], capture_output=True,
+                              text=True)
+
+    assert run("--version").stdout.strip() == f"eosma {eosma.__version__}"
+    robots = run("robots", "--json")
+    assert robots.returncode == 0 and '"panda"' in robots.stdout
+    bad = run("fk", "--robot", "nosuchrobot", "--q", "0")
+    assert bad.returncode == 2 and bad.stderr.startswith("eosma fk: error:")
+
+
+def test_the_package_ships_its_type_information():
+    """PEP 561's marker beside the package, and declared as package data (so wheels carry it)."""
+    from pathlib import Path
+
+    assert (Path(eosma.__file__).parent / "py.typed").is_file()
+    text = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text(encoding="utf-8")
+    assert '"eosma" = ["py.typed"]' in text

@@ -1,6 +1,6 @@
 """eosma: inverse kinematics of redundant robot arms with EOSMA and other metaheuristics."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from eosma._cache import cache_folder as _cache_folder
 
