@@ -57,3 +57,20 @@ def test_the_package_ships_its_type_information():
     assert (Path(eosma.__file__).parent / "py.typed").is_file()
     text = (Path(__file__).resolve().parents[1] / "pyproject.toml").read_text(encoding="utf-8")
     assert '"eosma" = ["py.typed"]' in text
+
+
+def test_submodules_by_attribute_after_a_bare_import():
+    """``eosma.ik.pareto.pareto_ik`` and ``eosma.kinematics.urdf.load_urdf``, as the docs name
+    them, work after ``import eosma`` alone, in a fresh process (where neither module was
+    imported yet); ``eosma.load_urdf`` is the loader itself, and a misspelt name still fails."""
+    code = ("import sys, eosma\n"
+            "print('eosma.ik.pareto' in sys.modules, 'eosma.kinematics.urdf' in sys.modules)\n"
+            "f = eosma.ik.pareto.pareto_ik\n"
+            "print(eosma.kinematics.urdf.load_urdf is eosma.load_urdf, f.__name__,\n"
+            "      eosma.optim.indicators.__name__, eosma.trajectory.__name__)\n"
+            "try:\n    eosma.ik.paretto\nexcept AttributeError as e:\n    print(e)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.splitlines()
+    assert out[0] == "False True"  # pareto lazy; urdf is eosma.load_urdf's module
+    assert out[1] == "True pareto_ik eosma.optim.indicators eosma.trajectory"
+    assert out[2] == "module 'eosma.ik' has no attribute 'paretto'"

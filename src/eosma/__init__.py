@@ -18,6 +18,7 @@ from eosma.ik import (  # noqa: E402
     straight_line,
 )
 from eosma.kinematics import Chain, Pose, get_robot, robot_names  # noqa: E402
+from eosma.kinematics.urdf import load_urdf  # noqa: E402
 from eosma.objectives import Problem  # noqa: E402
 from eosma.optim import (  # noqa: E402
     MOResult,
@@ -29,20 +30,22 @@ from eosma.optim import (  # noqa: E402
 )
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
-           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "minimize",
+           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "load_urdf", "minimize",
            "minimize_multi", "pareto_ik", "register_algorithm", "register_ik_method",
            "robot_names", "solve_ik", "solve_ik_batch", "solve_path", "straight_line"]
 
 
 def __getattr__(name: str):
-    """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, and
-    ``eosma.goals`` its kinds, so that ``import eosma`` stays light."""
+    """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, and a
+    submodule by attribute (``eosma.goals``, ``eosma.bench``) is imported on first use, so that
+    ``import eosma`` stays light."""
+    import importlib
+    import importlib.util
+
     if name == "pareto_ik":
         from eosma.ik.pareto import pareto_ik
 
         return pareto_ik
-    if name == "goals":
-        import importlib
-
-        return importlib.import_module("eosma.goals")
+    if not name.startswith("_") and importlib.util.find_spec(f"eosma.{name}"):
+        return importlib.import_module(f"eosma.{name}")
     raise AttributeError(f"module 'eosma' has no attribute {name!r}")

@@ -1,5 +1,7 @@
 """Kinematic models: chains, forward kinematics, orientation metrics, built-in robots."""
 
+from typing import Any
+
 from eosma.kinematics.chain import Chain
 from eosma.kinematics.orientation import (
     euler_eq26,
@@ -23,3 +25,14 @@ __all__ = [
     "robot_names",
     "rotation_error",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """A submodule by attribute (``eosma.kinematics.urdf`` after a bare ``import eosma``): it is
+    imported on first use, as ``import eosma.kinematics.urdf`` would."""
+    import importlib
+    import importlib.util
+
+    if not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}"):
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
