@@ -1,6 +1,8 @@
 """Start-up figures of issue 11, each in fresh processes: imports, a first solve (Panda and a URDF
 arm, empty numba cache), ``eosma solve``, 1000 solves in one process (empty and warm cache) and,
-with ``--demo``, a first ``eosma demo``. Wall seconds, median over ``--repeat`` runs.
+with ``--demo``, a first ``eosma demo``. Wall seconds over ``--repeat`` runs: their range
+(as the performance page gives it, docs/guide/performance.md), median and each run, under a line
+that names the machine.
 
     python benchmarks/bench_startup.py [--repeat 3] [--demo]
 
@@ -47,6 +49,25 @@ def _code(code: str) -> list[str]:
     return [sys.executable, "-c", code]
 
 
+def machine() -> str:
+    """The machine and software the figures were measured on, in one line."""
+    import platform
+
+    import eosma
+
+    model = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            model = next(line.split(":", 1)[1].strip() for line in fh
+                         if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    return (f"{os.cpu_count()} cores ({model}), load {load:.1f} at the start, Python "
+            f"{platform.python_version()}, eosma {eosma.__version__}, "
+            f"{time.strftime('%Y-%m-%d', time.gmtime())}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
@@ -71,13 +92,13 @@ def main() -> None:
         if args.demo:
             cases["first eosma demo, empty cache"] = ([sys.executable, "-m", "eosma.cli",
                                                        "demo"], None)
-        print("| case | median wall s | runs |\n|---|---|---|")
+        print(f"{machine()}\n\n| case | range, wall s | median | runs |\n|---|---|---|---|")
         for name, (cmd, cache) in cases.items():
             times = []
             for _ in range(args.repeat):
                 with tempfile.TemporaryDirectory() as empty:
                     times.append(_wall(cmd, cache or empty))
-            print(f"| {name} | {np.median(times):.2f} | "
+            print(f"| {name} | {min(times):.2f}–{max(times):.2f} | {np.median(times):.2f} | "
                   f"{', '.join(f'{t:.2f}' for t in times)} |", flush=True)
 
 
