@@ -96,7 +96,14 @@ def real_array(value: Any, what: str, *, ndim: int | tuple[int, ...] | None = No
     """``value`` as a float64 array: a TypeError unless it holds real numbers (ints or floats;
     no bool, complex, str or objects), a ValueError for a wrong number of dimensions or, with
     ``finite``, NaN or inf."""
-    arr = np.asarray(value)
+    try:
+        arr = np.asarray(value)
+    except ValueError as exc:  # NumPy's "setting an array element with a sequence"
+        if "inhomogeneous" not in str(exc):
+            raise
+        detail = str(exc).split(". ")[-1].rstrip(".")
+        raise ValueError(f"{what} is ragged: its rows must all have the same length (NumPy: "
+                         f"{detail[:1].lower()}{detail[1:]})") from None
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{what} must be real numbers, got dtype {arr.dtype}")
     arr = arr.astype(np.float64, copy=False)

@@ -293,9 +293,11 @@ def test_goals_file_takes_every_constraint_kind(capsys, tmp_path, seed, suffix):
             assert data["goals"][1]["value"] == pytest.approx(np.sum((q - q0) ** 2), rel=1e-9)
 
 
-def test_the_readme_goals_file_runs(capsys, tmp_path):
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("## Command line"):]
+def test_the_guide_goals_file_runs(capsys, tmp_path):
+    """The goals file of docs/guide/goals.md (it was the README's), through --goals."""
+    page = (Path(__file__).resolve().parents[2] / "docs" / "guide" / "goals.md").read_text(
+        encoding="utf-8")
+    section = page[page.index("## At the command line"):]
     text = re.search(r"^```toml\n(.*?)^```", section, re.S | re.M).group(1)
     (tmp_path / "goals.toml").write_text(text)
     data, _, T_out = solve(capsys, "--target", "0.5", "0", "0.3", "--goals",

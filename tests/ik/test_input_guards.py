@@ -352,10 +352,10 @@ def test_the_rescue_rounds_reach_rows_the_budget_left_and_change_nothing_else(mo
     again = solve_ik_batch(arm, T, seed=4, max_failures=1)
     monkeypatch.setattr(hybrid, "RESCUE_ROUNDS", 0)
     without = solve_ik_batch(arm, T, seed=4, max_failures=1)
-    assert np.array_equal(with_rescue.q, again.q)
+    assert np.array_equal(with_rescue.q, again.q, equal_nan=True)  # row 5: refused, NaN
     assert with_rescue.success.sum() > without.success.sum()
     kept = without.success
     assert np.array_equal(with_rescue.q[kept], without.q[kept])
-    assert with_rescue.attempts[5] == without.attempts[5]  # beyond reach: no rescue
+    assert with_rescue.attempts[5] == without.attempts[5] == 0  # beyond reach: refused
     rescued = with_rescue.success & ~without.success
     assert (with_rescue.attempts[rescued] > without.attempts[rescued]).all()

@@ -17,7 +17,8 @@ def test_it_is_a_registered_method_with_no_global_phase():
     assert all(r.found_from in ("random", "") for r in runs)  # never named, never EOSMA
     assert runs[0].settings["global_starts"] == 0 and runs[0].method == "MULTISTART-LM"
     hard = solve_ik(chain, [5.0, 0.0, 0.0], method="MULTISTART-LM", seed=0, max_failures=5)
-    assert not hard.success and hard.restarts == 4 and "reach" in hard.reason
+    # beyond reach (issue 29): one random start shows the closest approach, not five
+    assert not hard.success and hard.restarts == 0 and "beyond the arm's reach" in hard.reason
 
 
 def test_the_same_seed_gives_the_same_answer_and_a_study_can_list_it():

@@ -111,8 +111,8 @@ def test_hybrid_reaches_machine_precision_inside_limits(robot):
 
 def test_hybrid_unreachable_pose_fails_with_reason():
     res = solve_ik("panda", [2.0, 0.0, 0.5, 0, 0, 0], seed=0, max_failures=3)
-    # the named configuration, then the three fallback starts
-    assert not res.success and res.restarts == 3 and "reach" in res.reason
+    # beyond reach (issue 29): the named configuration, then one fallback start, not three
+    assert not res.success and res.restarts == 1 and "beyond the arm's reach" in res.reason
 
 
 def test_hybrid_q_ref_gives_a_closer_solution():

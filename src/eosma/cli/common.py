@@ -10,7 +10,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eosma.cli.io import InputError, distances, input_file, json_numbers, json_text, read_json
+from eosma.cli.io import (
+    InputError,
+    distances,
+    input_file,
+    json_numbers,
+    json_text,
+    note,
+    number,
+    read_json,
+)
 from eosma.kinematics.orientation import EQ26_BOUND
 
 LENGTH_UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001}
@@ -52,13 +61,28 @@ def chain_of(args: argparse.Namespace):
         raise InputError("give either --robot or --urdf, not both")
     try:
         if args.urdf is not None:
-            from eosma.kinematics.urdf import load_urdf
-
-            return load_urdf(input_file(args.urdf, "--urdf"), base_link=args.base_link,
-                             tip_link=args.tip_link)
+            return _urdf_chain(args)
         return get_robot(DEFAULT_ROBOT if args.robot is None else args.robot)
     except ValueError as exc:
         raise InputError(str(exc)) from None
+
+
+def _urdf_chain(args: argparse.Namespace):
+    """The chain of ``--urdf``; without ``--tip-link`` a note says which chain was taken and
+    why (and the loader's warning of a gripper joint at its end is that note's last words)."""
+    import warnings
+
+    from eosma.kinematics.urdf import load_urdf
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)
+        chain = load_urdf(input_file(args.urdf, "--urdf"), base_link=args.base_link,
+                          tip_link=args.tip_link)
+    if args.tip_link is None:
+        extra = "".join(f"; warning: {w.message}" for w in caught)
+        note(f"{chain.description.replace('tip_link', '--tip-link')}: "
+             f"{', '.join(chain.joint_names)}{extra.replace('tip_link=', '--tip-link ')}")
+    return chain
 
 
 def joint_values(values, option: str, chain, angle_unit: str) -> np.ndarray:
@@ -72,9 +96,11 @@ def joint_values(values, option: str, chain, angle_unit: str) -> np.ndarray:
     wild = np.flatnonzero((q < chain.lower - FULL_TURN) | (q > chain.upper + FULL_TURN))
     if wild.size:
         j = int(wild[0])
+        hint = ("did you mean --angle-unit deg?" if angle_unit == "rad" else
+                "check the values (they are read in degrees, as --angle-unit deg says)")
         raise InputError(f"{option}: joint {j + 1} = {q[j]:.4g} rad is more than a full turn "
                          f"outside its limits [{chain.lower[j]:.4g}, {chain.upper[j]:.4g}] rad; "
-                         f"did you mean --angle-unit deg?")
+                         f"{hint}")
     return q
 
 
@@ -120,14 +146,28 @@ def method_starts(args: argparse.Namespace, chain, method) -> dict[str, Any]:
     return {**starts, **(method.q_ref_keywords if "q_ref" in starts else {})}
 
 
-def check_eq26(angles: np.ndarray, what: str) -> None:
-    """Angles (rad) that cannot come from Eq. 26 are a unit mistake or another convention."""
+def check_eq26(angles: np.ndarray, what: str, unit: str = "rad") -> None:
+    """Angles (rad) that cannot come from Eq. 26 are a unit mistake or another convention; the
+    hint suggests ``--angle-unit deg`` only where the angles were not given in degrees."""
     with np.errstate(invalid="ignore"):
         wild = np.abs(angles) > EQ26_BOUND + 1e-12
     if np.any(wild):
-        raise InputError(f"{what}: {np.rad2deg(angles[wild].flat[0]):.4g}° is outside Eq. 26's "
-                         "range [−90°, 90°]; did you mean --angle-unit deg, or roll-pitch-yaw "
-                         "angles (--target X Y Z --rpy R P Y)?")
+        shown = f"{what}: {np.rad2deg(angles[wild].flat[0]):.4g}° is outside Eq. 26's range " \
+                "[−90°, 90°]"
+        if unit == "rad":
+            raise InputError(f"{shown}; did you mean --angle-unit deg, or roll-pitch-yaw angles "
+                             "(--target X Y Z --rpy R P Y)?")
+        raise InputError(f"{shown}, so it is no Eq. 26 angle (`eosma fk` prints a pose's); for "
+                         "roll-pitch-yaw angles give --target X Y Z --rpy R P Y")
+
+
+def check_turns(values: np.ndarray, option: str, unit: str) -> None:
+    """Orientation angles in rad (``--rpy``, ``--euler``) more than a full turn from zero are
+    degrees given as radians, as for joints and Eq. 26 angles."""
+    wild = np.flatnonzero(np.abs(values) > FULL_TURN)
+    if unit == "rad" and wild.size:
+        raise InputError(f"{option}: {values[wild[0]]:.4g} rad is more than a full turn; did "
+                         "you mean --angle-unit deg?")
 
 
 def check_reach(position: np.ndarray, chain) -> None:
@@ -181,7 +221,7 @@ def parse_target(args: argparse.Namespace, chain) -> np.ndarray:
         return _oriented(values, args, given[0]).matrix()
     if values.shape[0] == 6:
         values[3:] = to_rad(values[3:], args.angle_unit)
-        check_eq26(values[3:], "--target's Eq. 26 angles")
+        check_eq26(values[3:], "--target's Eq. 26 angles", args.angle_unit)
     return values
 
 
@@ -194,12 +234,14 @@ def _oriented(position: np.ndarray, args: argparse.Namespace, option: str):
         if option == "quat":
             return Pose.from_quaternion(position, finite(args.quat, "--quat"))
         if option == "rpy":
+            check_turns(finite(args.rpy, "--rpy"), "--rpy", args.angle_unit)
             return Pose.from_rpy(position, finite(args.rpy, "--rpy"), degrees=degrees)
         seq, *angles = args.euler
         try:
-            values = [float(a) for a in angles]
+            values = [number(a) for a in angles]
         except ValueError:
             raise InputError(f"--euler takes SEQ then three angles, got {args.euler}") from None
+        check_turns(finite(values, "--euler"), "--euler", args.angle_unit)
         return Pose.from_euler(position, seq, finite(values, "--euler"), degrees=degrees)
     except ValueError as exc:
         raise InputError(f"--{option}: {exc}") from None

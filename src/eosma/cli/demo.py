@@ -44,8 +44,10 @@ def cmd_warmup(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik
     from eosma.kinematics import euler_eq26, get_robot
+    from eosma.precompile import cached
     from eosma.precompile import start as start_precompile
 
+    cold = not cached("eosma.eosma_kernel")  # before the second process starts filling it
     start_precompile("EOSMA")  # the kernel's helpers on a second core, if not cached
     chain = get_robot("paper7dof")
     start = np.deg2rad(DEMO_START_DEG)
@@ -56,11 +58,14 @@ def cmd_demo(args: argparse.Namespace) -> int:
           f"{np.round(np.rad2deg(euler_eq26(T0)), 6).tolist()} deg")
     print("  target P2-sim = (50, -75, 75) cm, (0, 0, 0) deg (the paper's P2 of its "
           "simulation, Table 9)")
-    print("  eosma EOSMA:    the paper's method, scenario 2, Eq. 31 penalty w = 1e-15 from θ1")
+    print("  eosma EOSMA:    the paper's method, scenario 2, with the paper's joint-change "
+          "penalty w·‖θ − θ1‖²\n                  (Eq. 31, w = 1e-15) so that of the "
+          "solutions it prefers the one nearest θ1")
     print("  eosma EOSMA-LM: eosma's hybrid, the rotation Rx(0)·Ry(0)·Rz(0) = I, closest solution "
           "by null-space descent towards θ1")
-    print("  (a first run compiles the paper's EOSMA, 7–10 s on 2 cores; later runs load it)",
-          flush=True)
+    if cold:  # a warm cache loads it in well under a second: no note then
+        print("  (compiling the paper's EOSMA, once: about 7–15 s on 2 cores; later runs load "
+              "it)", flush=True)
     runs = [("EOSMA", solve_ik(chain, DEMO_TARGET, mode="pose", method="EOSMA", metric="euler",
                                seed=args.seed, penalty=Q_REF_PENALTY, q_ref=start)),
             ("EOSMA-LM", solve_ik(chain, _demo_matrix(), mode="pose", seed=args.seed,
@@ -77,6 +82,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
     for name, (q_deg, distance) in PAPER_TABLE9.items():
         print(f"  {'paper ' + name:<16}" + "".join(f"{v:12.6f}" for v in q_deg)
               + f"{distance:10.4f}")
+    print("  dist. (°): ‖θ − θ1‖, the Euclidean distance of the answer's joint angles from the "
+          "start θ1, in degrees (Table 9's last column)")
     print()
     for name, res in runs:
         print(f"  {name}: {'success' if res.success else 'FAILED'} ({res.reason}); "

@@ -56,10 +56,20 @@ class Parser(argparse.ArgumentParser):
 
 
 # ----------------------------------------------------------------- option types
+def number(text: str) -> float:
+    """``float(text)``, but no underscores: Python's float() reads ``0_3`` as 3.0, a typo for
+    0.3 or 0,3 more likely than a digit separator (a ValueError, as float's own)."""
+    if "_" in text:
+        raise ValueError(f"not a number: {text!r} (no underscores in numbers)")
+    return float(text)
+
+
 def _typed(kind: Callable[[str], int | float], param: Param, name: str,
            domain: str | None = None) -> Callable[[str], Any]:
     def parse(text: str) -> int | float:
         try:
+            if "_" in text:
+                raise ValueError(text)  # int() and float() take 1_000 and 0_3
             value = kind(text)
         except (ValueError, OverflowError):
             raise argparse.ArgumentTypeError(f"needs {name}, got {text!r}") from None

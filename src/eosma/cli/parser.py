@@ -90,7 +90,9 @@ def add_fk_parser(sub) -> None:
     p.add_argument("--angle-unit", choices=ANGLE_UNITS, default="rad",
                    help="unit of --q and of the printed Euler angles (default rad)")
     p.add_argument("--json", action="store_true",
-                   help="print JSON with keys position, euler, quaternion, matrix")
+                   help="print JSON with keys position, quaternion, euler, rpy, matrix "
+                        "(exact, not rounded), length_unit, angle_unit and solve (the "
+                        "command that takes the pose back)")
     p.add_argument("--length-unit", choices=tuple(LENGTH_UNITS), default="m",
                    help="unit of the printed position (default m)")
     p.set_defaults(func=cmd_fk)

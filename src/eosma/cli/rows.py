@@ -10,7 +10,15 @@ from pathlib import Path
 import numpy as np
 
 from eosma.cli.common import LENGTH_UNITS, check_eq26, check_reach, to_rad
-from eosma.cli.io import InputError, distances, input_file, json_numbers, read_json, read_text
+from eosma.cli.io import (
+    InputError,
+    distances,
+    input_file,
+    json_numbers,
+    number,
+    read_json,
+    read_text,
+)
 from eosma.kinematics.orientation import EQ26_BOUND
 
 ROW_FILE_TYPES = (".csv", ".json", ".npy")  # --targets-file and --poses-file
@@ -44,9 +52,12 @@ def _read_csv_rows(path: str, what: str) -> np.ndarray:
         text = line.strip()
         if not text or text.startswith("#"):
             continue
+        if ";" in text and "," not in text:
+            raise InputError(f"{what} {path}, line {lineno}: its cells are separated by ';'; "
+                             "separate them by commas or spaces (a decimal point, not a comma)")
         cells = [c.strip() for c in text.split(",")] if "," in text else text.split()
         try:
-            values = [float(c) for c in cells]
+            values = [number(c) for c in cells]
         except ValueError:
             if not rows and not header_seen and not any(map(_is_number, cells)):
                 header_seen = True  # a header line: words only (a row with a typo is no header)
@@ -69,7 +80,7 @@ def _read_csv_rows(path: str, what: str) -> np.ndarray:
 
 def _is_number(text: str) -> bool:
     try:
-        float(text)
+        number(text)
     except ValueError:
         return False
     return True
@@ -102,6 +113,8 @@ def _read_npy_rows(path: str, what: str) -> np.ndarray:
         arr = np.load(input_file(path, what), mmap_mode="r", allow_pickle=False)
     except (ValueError, EOFError, OSError) as exc:
         reason = "it is empty" if isinstance(exc, EOFError) else str(exc) or type(exc).__name__
+        if "mmap length is greater than file size" in reason:  # numpy's words for it
+            reason = "its header claims more rows than the file holds (cut short?)"
         raise InputError(f"{what} {path} is not a plain .npy array: {reason}") from None
     if not isinstance(arr, np.ndarray) or arr.dtype.kind not in "iuf":
         raise InputError(f"{what} {path} must hold real numbers")
@@ -126,13 +139,14 @@ def scale_rows(arr: np.ndarray, args: argparse.Namespace, chain, what: str) -> n
         positions = arr[:, :3]
         if arr.shape[1] == 6:
             arr[:, 3:] = to_rad(arr[:, 3:], args.angle_unit)
-            with np.errstate(invalid="ignore"):
-                wild = np.flatnonzero(np.any(np.abs(arr[:, 3:]) > EQ26_BOUND + 1e-12, axis=1))
+            with np.errstate(invalid="ignore"):  # NaN and inf rows fail alone, later
+                wild = np.flatnonzero(np.any(np.isfinite(arr[:, 3:])
+                                             & (np.abs(arr[:, 3:]) > EQ26_BOUND + 1e-12), axis=1))
             if wild.size:
-                check_eq26(arr[wild[0], 3:], label(wild[0]))
+                check_eq26(arr[wild[0], 3:], label(wild[0]), args.angle_unit)
     distance = distances(positions, chain.frames[0, :, 3])
-    with np.errstate(invalid="ignore"):
-        far = np.flatnonzero(distance > 10 * chain.reach)
+    with np.errstate(invalid="ignore"):  # an inf cell fails its row alone, later
+        far = np.flatnonzero(np.isfinite(positions).all(axis=1) & (distance > 10 * chain.reach))
     if far.size:
         try:
             check_reach(positions[far[0]], chain)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import sys
+import time
 from collections.abc import Iterator
 
 import numpy as np
@@ -56,6 +57,12 @@ def cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def _shown(values) -> str:
+    """Values as ``fk`` prints them: rounded to 9 decimals, so FK's rounding noise
+    (-7.0167093e-15 for a zero) shows as 0 and no -0 appears; ``--json`` keeps them exact."""
+    return "  ".join(f"{v:.9g}" for v in np.round(np.asarray(values, dtype=float), 9) + 0.0)
+
+
 def _exact(value: float) -> str:
     """A float that reads back bit for bit, without an exponent (argparse takes "-1e-17" for
     an option)."""
@@ -89,15 +96,15 @@ def cmd_fk(args: argparse.Namespace) -> int:
                          "matrix": T, "length_unit": args.length_unit,
                          "angle_unit": args.angle_unit, "solve": back}))
         return 0
-    print(f"position ({args.length_unit}): " + "  ".join(f"{v:.9g}" for v in position))
-    print("quaternion (w x y z, scalar first): " + "  ".join(f"{v:.9g}" for v in quat))
+    print(f"position ({args.length_unit}): " + _shown(position))
+    print("quaternion (w x y z, scalar first): " + _shown(quat))
     print(f"Eq. 26 angles α β γ ({args.angle_unit}; the paper's, shared by four rotations): "
-          + "  ".join(f"{v:.9g}" for v in euler))
+          + _shown(euler))
     print(f"roll pitch yaw ({args.angle_unit}; about the fixed x, y, z axes, SciPy 'xyz'): "
-          + "  ".join(f"{v:.9g}" for v in rpy))
+          + _shown(rpy))
     print("matrix:")
     for row in T:
-        print("  " + "  ".join(f"{v:12.9f}" for v in row))
+        print("  " + "  ".join(f"{v:12.9f}" for v in np.round(row, 9) + 0.0))
     print(f"this pose back: {back}")
     return 0
 
@@ -197,6 +204,30 @@ def _progress(total: int, label: str) -> Iterator:
         yield lambda done, _total: bar.update(task, completed=done)
 
 
+def _compile_batch(chain, targets: np.ndarray, method, args: argparse.Namespace,
+                   starts: dict) -> float | None:
+    """A first batch of this eosma compiles EOSMA-LM's batch solver (tens of seconds on 2
+    cores): a one-line notice first when stderr is a terminal, and the compile done on two
+    rows (their answers are dropped: a row's answer does not depend on its batch), so the
+    time and rate reported after are the solving's. The compile's seconds, or None when the
+    solver was cached or another method solves."""
+    from eosma.ik import solve_ik_batch
+    from eosma.ik.methods import DEFAULT
+    from eosma.precompile import cached
+
+    if method.name != DEFAULT or targets.shape[0] < 2 or cached("_solver.solve_many_parallel"):
+        return None
+    isatty = getattr(sys.stderr, "isatty", None)
+    if isatty and isatty():
+        print("compiling the batch solver (once per eosma version: about 15–35 s on 2 cores)…",
+              file=sys.stderr, flush=True)
+    t0 = time.perf_counter()
+    two = {k: v[:2] if np.ndim(v) == 2 else v for k, v in starts.items()}
+    solve_ik_batch(chain, targets[:2], method=method.name, seed=args.seed,
+                   max_failures=args.max_failures, mode=args.mode, **two)
+    return time.perf_counter() - t0
+
+
 def _worst(values: np.ndarray, mask: np.ndarray) -> float | None:
     chosen = values[mask]
     chosen = chosen[np.isfinite(chosen)]
@@ -214,6 +245,7 @@ def _solve_batch(args: argparse.Namespace) -> int:
     targets = scale_rows(read_rows_file(args.targets_file, "--targets-file"), args, chain,
                           "--targets-file")
     m = targets.shape[0]
+    compile_s = _compile_batch(chain, targets, method, args, starts)
     with _progress(m, f"solving {m} targets") as on_progress:
         res = solve_ik_batch(chain, targets, method=method.name, seed=args.seed,
                              max_failures=args.max_failures, mode=args.mode,
@@ -222,7 +254,7 @@ def _solve_batch(args: argparse.Namespace) -> int:
     solved = int(res.success.sum())
     data = {"seed": res.seed, "time_s": res.time_s, "mode": res.mode, "angle_unit": unit,
             "method": res.method, "robot": chain.name, "targets": m, "solved": solved,
-            "solve_rate": res.solve_rate, "rows": res.rows(unit)}
+            "solve_rate": res.solve_rate, "compile_s": compile_s, "rows": res.rows(unit)}
     if out is not None:
         if out.suffix.lower() == ".json":
             try:
@@ -244,7 +276,8 @@ def _solve_batch(args: argparse.Namespace) -> int:
     rot = _worst(res.rotation_error, res.success)
     print(f"{'targets':<22}{m}  ({chain.name}, {res.mode} mode, {res.method}, seed {res.seed})")
     print(f"{'solved':<22}{solved} of {m}")
-    print(f"{'time':<22}{res.time_s * 1e3:.1f} ms, {res.solve_rate:.0f} solves/s")
+    print(f"{'time':<22}{res.time_s * 1e3:.1f} ms, {res.solve_rate:.0f} solves/s"
+          + ("" if compile_s is None else f"  (and {compile_s:.1f} s to compile, once)"))
     print(f"{'worst position error':<22}" + ("n/a" if pos is None else f"{pos:.3e} m")
           + "  (solved rows)")
     if res.mode == "pose":

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from eosma.ik import hybrid, path_solve
 from eosma.ik.result import IKBatchResult, PathResult
+from eosma.ik.target import as_pose_rows
 from eosma.kinematics import Chain
 
 
@@ -16,6 +17,12 @@ def solve_batch(chain: Chain, targets=None, *, seed=None, x0=None, q_ref=None,
                 mode: str | None = None, null_gain: float = hybrid.NULL_GAIN, on_progress=None,
                 goals=None, exact_solutions: int | None = None) -> IKBatchResult:
     """EOSMA-LM on many targets at once (or on goals per row)."""
+    if on_progress is not None and not callable(on_progress):  # before any work is done
+        raise TypeError(f"on_progress must be a function f(done, total) or None, got "
+                        f"{type(on_progress).__name__} {on_progress!r}")
+    if targets is None and goals is None:
+        raise ValueError("solve_ik_batch needs targets: (M, 3) positions, (M, 6) poses "
+                         "(x y z α β γ) or (M, 4, 4) matrices, or goals=[...] for every row")
     if goals is not None or targets is None:
         from eosma.ik import goal_batch
 
@@ -32,6 +39,11 @@ def solve_path(chain: Chain, poses=None, *, q0, tol: float | None = None,
                max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
                smooth: bool = True, goals=None) -> PathResult:
     """EOSMA-LM along poses (or goals per pose), each refined from the previous answer."""
+    if poses is None and goals is None:
+        raise ValueError("solve_path needs poses: (M, 3) positions, (M, 6) poses (x y z α β γ) "
+                         "or (M, 4, 4) matrices, or goals=[...] for every pose")
+    if goals is None:  # checked here, so that its messages name the poses
+        as_pose_rows(poses, "poses")
     if goals is not None or poses is None:
         from eosma.ik import goal_path
 

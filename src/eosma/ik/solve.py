@@ -67,9 +67,9 @@ def solve_ik_batch(robot: str | Chain, targets=None, *, method: str = DEFAULT, s
     (n,) for all or (M, n) per target. Target i draws from streams derived from ``seed`` and
     its index i alone, so its answer does not depend on the batch size, the chunking or the
     thread count. A row
-    with NaN, a matrix that is not a rotation, or a pose out of reach gets ``success=False``
-    and its reason; the other rows are still solved. A target more than 10 times the arm's
-    reach from its base (a unit mistake) is such a row too, with ``q`` NaN, as is a NaN row.
+    with NaN or inf, a matrix that is not a rotation, or a position beyond the arm's reach
+    (:attr:`Chain.reach`, an upper bound: no start could reach it) gets ``success=False``, its
+    reason and NaN ``q``, before any work; the other rows are still solved.
     ``x0`` / ``q_ref`` more than a full turn outside the joint limits (degrees for radians)
     are a ValueError; slightly outside, they are clipped. ``on_progress(done, total)`` is
     called as chunks finish.

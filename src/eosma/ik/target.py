@@ -120,6 +120,18 @@ def mark_far_rows(chain: Chain, rows: np.ndarray, reasons: list[str | None]) -> 
         rows[i] = np.nan
 
 
+def mark_unreachable_rows(chain: Chain, rows: np.ndarray, reasons: list[str | None]) -> None:
+    """Make every row of (M, K, 3, 4) pose rows whose position lies beyond the arm's reach (an
+    upper bound, :attr:`Chain.reach`: no start can reach it) a bad row, in place, before any
+    work: NaN with its reason, as :func:`mark_far_rows` does (rows already bad are left)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        d = np.linalg.norm(rows[:, 0, :, 3] - chain.frames[0, :, 3], axis=1)
+    for i in np.flatnonzero(d > chain.reach):
+        if reasons[i] is None:
+            reasons[i] = f"not solved{beyond_reach(chain, rows[i, 0, :, 3])}"
+            rows[i] = np.nan
+
+
 _POSE_FAULTS = {_kernels.POSE_OK: None, _kernels.POSE_NOT_FINITE: "contains NaN or inf",
                 _kernels.POSE_NOT_ROTATION: "the upper-left 3×3 block is not a rotation",
                 _kernels.POSE_LAST_ROW: "last row must be (0, 0, 0, 1)"}
@@ -164,14 +176,18 @@ def as_target(target) -> Target:
                      f"matrix; got {arr.shape[0]} numbers")
 
 
-def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
+def as_pose_rows(targets, what: str = "targets") -> tuple[np.ndarray, bool,
+                                                             list[str | None]]:
     """Many targets as (M, K, 3, 4) pose rows: ``targets`` is (M, 3) positions, (M, 6)
     positions + Eq. 26 triples (K = 4: each triple's four rotations count) or (M, 4, 4)
     matrices. Returns the rows, whether they carry a rotation, and per row ``None`` or why it
     cannot be solved (NaN or inf, not a rotation); such rows are NaN, so the solver skips them
-    and still solves the others. A triple outside Eq. 26's range is a ValueError (a unit
-    mistake), not a row to skip."""
-    arr = real_array(targets, "targets", finite=False)  # NaN rows are reported per row
+    and still solves the others. A finite triple outside Eq. 26's range is a ValueError (a
+    unit mistake), not a row to skip. ``what`` names the argument in messages."""
+    if targets is None:
+        raise ValueError(f"{what} is None; give (M, 3) positions, (M, 6) poses (x y z α β γ) "
+                         "or (M, 4, 4) matrices")
+    arr = real_array(targets, what, finite=False)  # NaN and inf rows are reported per row
     if arr.ndim == 3 and arr.shape[1:] == (4, 4):
         rows = np.array(arr[:, None, :3, :], order="C")  # a copy: bad rows are set to NaN
         has_rotation = True
@@ -181,17 +197,19 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
         rows[:, :, :, 3] = arr[:, None, :3]
         if has_rotation:
             angles = arr[:, 3:]
-            outside = np.flatnonzero((np.abs(angles) > EQ26_BOUND + 1e-12).any(axis=1))
-            if outside.size:  # NaN rows compare False: they are reported per row below
-                check_eq26(angles[outside[0]], f"targets row {outside[0]}: Eq. 26 angles")
-            rows[:, :, :, :3] = eq26_rotations(angles)
+            outside = np.flatnonzero((np.isfinite(angles)
+                                      & (np.abs(angles) > EQ26_BOUND + 1e-12)).any(axis=1))
+            if outside.size:  # NaN and inf rows are reported per row below
+                check_eq26(angles[outside[0]], f"{what} row {outside[0]}: Eq. 26 angles")
+            with np.errstate(invalid="ignore"):  # an inf angle's row is NaN below
+                rows[:, :, :, :3] = eq26_rotations(np.where(np.isfinite(angles), angles, 0.0))
         else:
             rows[:, :, :, :3] = np.eye(3)
     else:
-        raise ValueError(f"targets must be (M, 3) positions, (M, 6) poses (x y z α β γ) or "
+        raise ValueError(f"{what} must be (M, 3) positions, (M, 6) poses (x y z α β γ) or "
                          f"(M, 4, 4) matrices; got shape {arr.shape}")
     if rows.shape[0] == 0:
-        raise ValueError("targets is empty")
+        raise ValueError(f"{what} is empty")
     reasons: list[str | None] = [None] * rows.shape[0]
     if arr.ndim == 3:
         for i in range(rows.shape[0]):

@@ -96,6 +96,10 @@ class Pose:
         lower case extrinsic (fixed axes, "xyz"), upper case intrinsic (moving axes, "ZYX")."""
         from scipy.spatial.transform import Rotation
 
+        if not isinstance(seq, str) or len(seq) != 3:
+            error = ValueError if isinstance(seq, str) else TypeError
+            raise error(f"Euler sequence must be three axes as a string, such as 'xyz' (fixed "
+                        f"axes) or 'ZYX' (moving axes), got {seq!r}")
         a = _angles(angles, 3, degrees, f"Euler angles ({seq})")
         try:
             R = Rotation.from_euler(seq, a).as_matrix()

@@ -78,7 +78,11 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
     """A :class:`Chain` from ``base_link`` to ``tip_link`` of a URDF file (or XML string).
 
     Without ``base_link`` the URDF's root link is used; without ``tip_link`` the chain follows
-    the only child at each link and fails with the choices listed where it branches.
+    the only child at each link and fails with the choices listed where it branches. The
+    chain's ``description`` says which links it runs between and why (given, or the end of
+    the only branch); a chain whose last moving joint is named like a gripper's or a
+    finger's, chosen without ``tip_link``, warns (UserWarning) with the ``tip_link`` that
+    leaves it out.
     """
     try:
         import yourdfpy
@@ -118,7 +122,9 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         if given is not None and given not in links:
             raise URDFError(f"{what} link {given!r} is not in the URDF; links: "
                             f"{', '.join(sorted(links))}")
+    why = "tip_link as given"
     if tip_link is None:
+        why = "tip_link not given: the end of the only branch"
         tip_link = base_link
         while children.get(tip_link):
             kids = children[tip_link]
@@ -172,8 +178,28 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         names.append(j.name)
     if not types:
         raise URDFError(f"no moving joint between {base_link!r} and {tip_link!r}")
+    if why != "tip_link as given":
+        _warn_gripper([j for j in path if j.type != "fixed"], tip_link)
     frames = np.stack([m[:3, :] for m in mats])
     return Chain(name=name or model.robot.name or "urdf", frames=frames,
                  joint_types=np.array(types, dtype=np.int64), lower=np.array(lower),
                  upper=np.array(upper), joint_names=tuple(names),
-                 description=f"URDF {model.robot.name}: {base_link} → {tip_link}")
+                 description=f"URDF {model.robot.name}: {base_link} → {tip_link}, "
+                             f"{len(names)} joints ({why})")
+
+
+_HAND = ("gripper", "finger", "hand", "jaw", "claw")  # words of joints that are not the arm's
+
+
+def _warn_gripper(moving: list[Any], tip_link: str) -> None:
+    """A UserWarning when the last moving joint of a chain found without ``tip_link`` is named
+    like a gripper's (a Z1 arm's ``jointGripper`` would be taken as a seventh arm joint)."""
+    last = moving[-1] if moving else None
+    if last is None or not any(w in f"{last.name} {last.child}".lower() for w in _HAND):
+        return
+    import warnings
+
+    warnings.warn(f"the URDF chain ends at {tip_link!r} through joint {last.name!r}, which looks "
+                  f"like a gripper's; its {len(moving)} joints include it. For the arm alone "
+                  f"give tip_link={last.parent!r} (CLI: --tip-link {last.parent})",
+                  UserWarning, stacklevel=3)

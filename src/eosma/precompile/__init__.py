@@ -59,6 +59,16 @@ def _cached(folder: Path) -> set[str]:
     return {path.name.rsplit("-", 1)[0] for path in folder.rglob("*.nbi")}
 
 
+def cached(function: str) -> bool:
+    """Whether numba's disk cache of this eosma holds ``function`` (``module.name`` by the
+    module's last part, e.g. ``eosma.eosma_kernel``), so that a run loads it rather than
+    compiles it (for some argument types at least)."""
+    import eosma
+
+    folder = Path(eosma.CACHE_FOLDER)
+    return folder.is_dir() and function in _cached(folder)
+
+
 def _cores() -> int:
     affinity = getattr(os, "sched_getaffinity", None)
     return len(affinity(0)) if affinity is not None else (os.cpu_count() or 1)
