@@ -264,3 +264,28 @@ def test_the_urdf_chain_chosen_is_said_with_why(tmp_path, capsys):
     code, _, err = run(capsys, "fk", "--urdf", urdf, "--tip-link", "lbr_iiwa_link_7", "--q",
                        *[0] * 7)
     assert code == 0 and "note: URDF" not in err
+
+
+def test_a_parameter_without_a_default_is_named_once():
+    """Registering an algorithm whose parameter defaults to None said "T-X: T-X parameter X10
+    ..."; the algorithm is named once, with what to do."""
+    from eosma.optim import AskTellAlgorithm, Param
+
+    class Still:
+        def __init__(self, dim, lower, upper, rng, pop_size, max_iter, X10):
+            self.x = lower
+
+        def ask(self):
+            return self.x[None]
+
+        def tell(self, X, f):
+            pass
+
+    spec = AskTellAlgorithm(name="T-X", make=Still, domains={"X10": Param(None, 0, 1)},
+                            pop_size=1, max_iter=3, citation="a test")
+    with pytest.raises(TypeError) as info:
+        eosma.register_algorithm(spec)
+    message = str(info.value)
+    assert message.count("T-X") == 1 and message.startswith("T-X parameter X10 must be")
+    assert "give every parameter a default in its domain" in message
+    assert "T-X" not in eosma.algorithm_names()

@@ -111,8 +111,9 @@ def _check_algorithm(spec: object) -> Algorithm:
     try:  # every default (pop_size, max_iter, parameters) inside its domain
         spec.resolve(None, {})
     except (TypeError, ValueError) as exc:
-        raise type(exc)(f"{spec.name}: {exc}; give every parameter a default in its "
-                        "domain") from None
+        said = str(exc)  # a parameter's check names the algorithm already: not twice
+        said = said if said.startswith(f"{spec.name} ") else f"{spec.name}: {said}"
+        raise type(exc)(f"{said}; give every parameter a default in its domain") from None
     return spec
 
 
