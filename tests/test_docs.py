@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import importlib.util
+import os
 import re
 import shlex
 import subprocess
@@ -218,9 +219,11 @@ def test_the_site_builds_strict_with_every_public_name(tmp_path):
     pytest.importorskip("mkdocs")
     pytest.importorskip("mkdocstrings")
     site = tmp_path / "site"
-    run = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-d",
-                          str(site)], cwd=ROOT, capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr[-3000:]
+    env = {**os.environ, "NO_MKDOCS_2_WARNING": "1"}  # Material's banner about MkDocs 2
+    run = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-d",
+                          str(site)], cwd=ROOT, capture_output=True, text=True, env=env)
+    assert run.returncode == 0, run.stderr[-3000:]  # not -q: it hides what strict counts
+    assert "WARNING" not in run.stderr, run.stderr[-3000:]
     html = "".join(p.read_text(encoding="utf-8") for p in (site / "api").rglob("*.html"))
     anchors = set(re.findall(r'id="(eosma[\w.]*)"', html))
     for name in _public():
