@@ -80,6 +80,20 @@ def test_an_unreachable_target_is_answered_at_once(capsys):
     assert code == 1 and "beyond the arm's reach" in data["reason"] and data["restarts"] <= 1
 
 
+def test_the_whole_search_beyond_reach_is_still_there_for_warmup():
+    """eosma.warmup compiles the EOSMA phase on targets beyond reach (the one sure way to run
+    it), so it turns the answer at once off for its solves, and back on after."""
+    from eosma.ik import target
+
+    with target.searching_beyond_reach():
+        assert not target.REACH_FIRST
+        searched = eosma.solve_ik("panda", [2.5, 0.0, 0.5], seed=0, max_failures=3)
+    assert target.REACH_FIRST
+    at_once = eosma.solve_ik("panda", [2.5, 0.0, 0.5], seed=0, max_failures=3)
+    assert searched.restarts == 3 and at_once.restarts == 1
+    assert "beyond the arm's reach" in searched.reason and "beyond" in at_once.reason
+
+
 def test_an_unreachable_row_of_a_batch_is_refused_alone():
     arm = eosma.get_robot("panda")
     P = arm.fk(arm.random_q(np.random.default_rng(0), 4))[:, :3, 3]

@@ -13,6 +13,15 @@ from functools import partial
 import numpy as np
 
 
+def _searching(solve: Callable[..., object], *args: object, **kwargs: object) -> object:
+    """``solve`` with the whole search for targets beyond reach (they are answered at once
+    otherwise, and only they are sure to run the EOSMA phase)."""
+    from eosma.ik.target import searching_beyond_reach
+
+    with searching_beyond_reach():
+        return solve(*args, **kwargs)
+
+
 def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
     from eosma.ik import solve_ik, solve_ik_batch, solve_path
     from eosma.kinematics import get_robot
@@ -24,10 +33,10 @@ def _default_method_tasks() -> list[tuple[str, Callable[[], object]]]:
     far[:, :3, 3] = 3.0
     return [("EOSMA-LM: one target", lambda: solve_ik(arm, T[0], seed=0)),
             ("EOSMA-LM: a batch", lambda: solve_ik_batch(arm, T, seed=0)),
-            ("EOSMA-LM: its EOSMA phase, one target",
-             lambda: solve_ik(arm, far[0], seed=0, max_failures=60)),
-            ("EOSMA-LM: its EOSMA phase, a batch",
-             lambda: solve_ik_batch(arm, far, seed=0, max_failures=60)),
+            ("EOSMA-LM: its EOSMA phase, one target", lambda: _searching(
+                solve_ik, arm, far[0], seed=0, max_failures=60)),
+            ("EOSMA-LM: its EOSMA phase, a batch", lambda: _searching(
+                solve_ik_batch, arm, far, seed=0, max_failures=60)),
             ("EOSMA-LM: a path", lambda: solve_path(  # with a jump, so it is smoothed too
                 arm, T[[0, 0, 0, 1]], q0=arm.random_q(np.random.default_rng(1)), seed=0)),
             ("EOSMA-LM: goals, with costs", lambda: solve_ik(

@@ -122,7 +122,7 @@ def test_batch_reports_bad_rows_and_solves_the_rest():
     res = solve_ik_batch(chain, T, seed=0, max_failures=5)
     assert list(res.success) == [True, False, True, False, False, True]
     assert "NaN" in res.reason[1] and "not a rotation" in res.reason[3]
-    assert "reach" in res.reason[4] and np.isfinite(res.q[4]).all()
+    assert "beyond the arm's reach" in res.reason[4] and np.isnan(res.q[4]).all()  # refused
     _check_solutions(chain, res.q[[0, 2, 5]], T[[0, 2, 5]])
     assert all(len(row["q"]) == 7 for row in res.rows())
 

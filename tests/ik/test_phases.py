@@ -11,7 +11,7 @@ import pytest
 
 from eosma import get_robot, solve_ik_batch
 from eosma.ik import _solver, hybrid
-from eosma.ik.target import as_target
+from eosma.ik.target import as_target, searching_beyond_reach
 
 
 def _run(script: str, **env: str) -> list[str]:
@@ -37,7 +37,9 @@ def test_a_reachable_first_solve_compiles_no_eosma_phase():
         "    assert eosma.solve_ik(arm, arm.fk(q), seed=1).success\n"
         "print(len(_solver.solve_global.signatures), len(_solver.solve_pending.signatures))\n"
         "T = arm.fk(arm.random_q(rng)); T[:3, 3] = 3.0\n"
-        "assert not eosma.solve_ik(arm, T, seed=1, max_failures=60).success\n"
+        "from eosma.ik.target import searching_beyond_reach\n"  # the whole search, not the
+        "with searching_beyond_reach():\n"  # answer at once that a target beyond reach gets
+        "    assert not eosma.solve_ik(arm, T, seed=1, max_failures=60).success\n"
         "print(len(_solver.solve_global.signatures), len(_solver.solve_pending.signatures))\n")
     assert _run(script) == ["0", "0", "1", "0"]  # one target: solve_global, no batch kernel
 
@@ -91,12 +93,14 @@ def test_pending_rows_of_a_batch_get_their_own_streams():
     rng = np.random.default_rng(62)
     T = chain.fk(chain.random_q(rng, 6))
     T[[1, 4], :3, 3] *= 3.0
-    whole = solve_ik_batch(chain, T, seed=5, max_failures=61)
-    assert list(whole.success) == [True, False, True, True, False, True]
-    for stop in (2, 5):
-        part = solve_ik_batch(chain, T[:stop], seed=5, max_failures=61)
-        assert np.array_equal(part.q, whole.q[:stop])
-        assert np.array_equal(part.nfev, whole.nfev[:stop])
+    with searching_beyond_reach():  # rows beyond reach would be refused before any search
+        whole = solve_ik_batch(chain, T, seed=5, max_failures=61)
+        assert list(whole.success) == [True, False, True, True, False, True]
+        assert whole.attempts[[1, 4]].min() > 61  # the EOSMA phase ran for them
+        for stop in (2, 5):
+            part = solve_ik_batch(chain, T[:stop], seed=5, max_failures=61)
+            assert np.array_equal(part.q, whole.q[:stop])
+            assert np.array_equal(part.nfev, whole.nfev[:stop])
 
 
 def test_warmup_compiles_every_kernel_of_the_default_method():

@@ -65,10 +65,10 @@ from eosma.ik.starts import named as _named
 from eosma.ik.target import (
     as_pose_rows,
     as_target,
-    beyond_reach,
     check_reach,
     mark_far_rows,
     mark_unreachable_rows,
+    out_of_reach,
     pose_matrix_problem,
 )
 from eosma.ik.threads import parallel_section
@@ -313,7 +313,7 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
     check_reach(chain, rows[0, 0, :, 3])
     use_rot = _mode(mode, has_rotation)
     max_failures = _failures(max_failures, rows, use_rot)
-    if beyond_reach(chain, rows[0, 0, :, 3]):  # no start can reach it: the starts before the
+    if out_of_reach(chain, rows[0, 0, :, 3]):  # no start can reach it: the starts before the
         max_failures = 1  # fallbacks show the closest approach, at once (not 79, or 10**6)
     X0 = joint_rows(chain, x0, "x0")
     Q_ref = joint_rows(chain, q_ref, "q_ref")

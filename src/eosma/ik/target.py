@@ -4,7 +4,9 @@ objectives (:mod:`eosma.objectives.ik`) and the solver take."""
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,10 +122,34 @@ def mark_far_rows(chain: Chain, rows: np.ndarray, reasons: list[str | None]) -> 
         rows[i] = np.nan
 
 
+REACH_FIRST = True  # a target beyond the arm's reach is answered before any search
+
+
+def out_of_reach(chain: Chain, position: np.ndarray) -> bool:
+    """Whether ``position`` lies beyond the arm's reach and :data:`REACH_FIRST` is on."""
+    return REACH_FIRST and bool(beyond_reach(chain, position))
+
+
+@contextlib.contextmanager
+def searching_beyond_reach() -> Iterator[None]:
+    """The whole search even for targets beyond reach (:data:`REACH_FIRST` off, process-wide):
+    such a target is the one sure way to run EOSMA-LM's EOSMA phase, which
+    :mod:`eosma.warmup` compiles and the tests of that phase run."""
+    global REACH_FIRST
+    saved, REACH_FIRST = REACH_FIRST, False
+    try:
+        yield
+    finally:
+        REACH_FIRST = saved
+
+
 def mark_unreachable_rows(chain: Chain, rows: np.ndarray, reasons: list[str | None]) -> None:
     """Make every row of (M, K, 3, 4) pose rows whose position lies beyond the arm's reach (an
     upper bound, :attr:`Chain.reach`: no start can reach it) a bad row, in place, before any
-    work: NaN with its reason, as :func:`mark_far_rows` does (rows already bad are left)."""
+    work: NaN with its reason, as :func:`mark_far_rows` does (rows already bad are left;
+    nothing while :func:`searching_beyond_reach`)."""
+    if not REACH_FIRST:
+        return
     with np.errstate(over="ignore", invalid="ignore"):
         d = np.linalg.norm(rows[:, 0, :, 3] - chain.frames[0, :, 3], axis=1)
     for i in np.flatnonzero(d > chain.reach):
