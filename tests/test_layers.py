@@ -18,17 +18,18 @@ CORE = {"checks", "_loops", "_cache", "_jit", "_tiers", "extras", "progress", "p
 ALLOWED = {
     "core": set(),
     "kinematics": set(),
-    "objectives": {"kinematics"},
+    "collision": {"kinematics"},  # robot shapes, scenes, distances
+    "objectives": {"kinematics", "collision"},
     "optim": {"objectives"},
-    "ik": {"kinematics", "objectives", "optim"},
+    "ik": {"kinematics", "collision", "objectives", "optim"},
     "trajectory": {"kinematics"},
     "bench": {"kinematics", "objectives", "optim", "ik", "root"},  # root: __version__
     "warmup": {"kinematics", "objectives", "optim", "ik"},
     "precompile": {"kinematics", "objectives", "optim", "ik", "root"},  # root: CACHE_FOLDER
-    "cli": {"kinematics", "objectives", "optim", "ik", "trajectory", "bench", "warmup",
-            "precompile", "goals", "root"},
+    "cli": {"kinematics", "collision", "objectives", "optim", "ik", "trajectory", "bench",
+            "warmup", "precompile", "goals", "root"},
     "goals": {"objectives"},  # eosma.goals: the goal kinds, for users
-    "root": {"kinematics", "objectives", "optim", "ik", "goals"},
+    "root": {"kinematics", "collision", "objectives", "optim", "ik", "goals"},
 }
 MAX_FILE_LINES = 400  # a source file stays under this (CONTRIBUTING.md, house rules)
 MAX_FUNCTION_LINES = 120  # and a function

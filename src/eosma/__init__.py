@@ -29,18 +29,23 @@ from eosma.optim import (  # noqa: E402
 )
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
-           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "minimize",
+           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "load_urdf", "minimize",
            "minimize_multi", "pareto_ik", "register_algorithm", "register_ik_method",
            "robot_names", "solve_ik", "solve_ik_batch", "solve_path", "straight_line"]
 
 
 def __getattr__(name: str):
     """``eosma.pareto_ik`` loads its module (and moocore's hypervolume) on first use, and
-    ``eosma.goals`` its kinds, so that ``import eosma`` stays light."""
+    ``eosma.goals`` its kinds (``eosma.load_urdf``: eosma.collision), so that ``import eosma``
+    stays light."""
     if name == "pareto_ik":
         from eosma.ik.pareto import pareto_ik
 
         return pareto_ik
+    if name == "load_urdf":  # with the links' collision shapes (eosma.collision)
+        from eosma.collision.urdf import load_urdf
+
+        return load_urdf
     if name == "goals":
         import importlib
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -69,6 +70,7 @@ class Chain:
     ``frames`` holds the ``n + 1`` fixed transforms ``M_i`` as (n + 1, 3, 4); ``joint_types``
     is 0 for a revolute joint (rotation about local z) and 1 for a prismatic one.
     Build one with :meth:`from_dh` (standard or modified DH) or from a URDF file.
+    ``geometry`` optionally carries the links' collision shapes (:mod:`eosma.collision`).
     """
 
     name: str
@@ -79,6 +81,8 @@ class Chain:
     joint_names: tuple[str, ...] = ()
     description: str = ""
     named_configurations: Mapping[str, np.ndarray] = field(default_factory=dict)  # read-only
+    # collision shapes (an eosma.collision.RobotGeometry) or None; kinematics never reads it
+    geometry: Any = None
 
     def __post_init__(self) -> None:
         frames = np.ascontiguousarray(real_array(self.frames, "chain transforms", finite=False))

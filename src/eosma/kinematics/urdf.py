@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -73,6 +73,16 @@ def _no_cycle(seen: dict[str, None], link: str) -> None:
     seen[link] = None
 
 
+class URDFChain(NamedTuple):
+    """What :func:`load_urdf_tree` read: the chain, yourdfpy's model, the joints from the base
+    link to the tip link (fixed ones included) and the base link's name."""
+
+    chain: Chain
+    model: Any
+    joints: list[Any]
+    base_link: str
+
+
 def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str | None = None,
               name: str | None = None, continuous_range: float = np.pi) -> Chain:
     """A :class:`Chain` from ``base_link`` to ``tip_link`` of a URDF file (or XML string).
@@ -80,6 +90,15 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
     Without ``base_link`` the URDF's root link is used; without ``tip_link`` the chain follows
     the only child at each link and fails with the choices listed where it branches.
     """
+    return load_urdf_tree(source, base_link=base_link, tip_link=tip_link, name=name,
+                          continuous_range=continuous_range).chain
+
+
+def load_urdf_tree(source: str | Path, *, base_link: str | None = None,
+                   tip_link: str | None = None, name: str | None = None,
+                   continuous_range: float = np.pi) -> URDFChain:
+    """:func:`load_urdf`, with the parsed model and the chain's joints (for the collision
+    elements, :mod:`eosma.collision`)."""
     try:
         import yourdfpy
     except ImportError:
@@ -173,7 +192,8 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
     if not types:
         raise URDFError(f"no moving joint between {base_link!r} and {tip_link!r}")
     frames = np.stack([m[:3, :] for m in mats])
-    return Chain(name=name or model.robot.name or "urdf", frames=frames,
-                 joint_types=np.array(types, dtype=np.int64), lower=np.array(lower),
-                 upper=np.array(upper), joint_names=tuple(names),
-                 description=f"URDF {model.robot.name}: {base_link} → {tip_link}")
+    chain = Chain(name=name or model.robot.name or "urdf", frames=frames,
+                  joint_types=np.array(types, dtype=np.int64), lower=np.array(lower),
+                  upper=np.array(upper), joint_names=tuple(names),
+                  description=f"URDF {model.robot.name}: {base_link} → {tip_link}")
+    return URDFChain(chain, model, path, base_link)
