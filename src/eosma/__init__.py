@@ -29,8 +29,8 @@ from eosma.optim import (  # noqa: E402
 )
 
 __all__ = ["Chain", "IKBatchResult", "IKResult", "MOResult", "OptimizeResult", "PathResult",
-           "Pose", "Problem", "algorithm_names", "get_robot", "goals", "load_urdf", "minimize",
-           "minimize_multi", "pareto_ik", "register_algorithm", "register_ik_method",
+           "Pose", "Problem", "Scene", "algorithm_names", "get_robot", "goals", "load_urdf",
+           "minimize", "minimize_multi", "pareto_ik", "register_algorithm", "register_ik_method",
            "robot_names", "solve_ik", "solve_ik_batch", "solve_path", "straight_line"]
 
 
@@ -46,6 +46,10 @@ def __getattr__(name: str):
         from eosma.collision.urdf import load_urdf
 
         return load_urdf
+    if name == "Scene":
+        from eosma.collision.scene import Scene
+
+        return Scene
     if name == "goals":
         import importlib
 
