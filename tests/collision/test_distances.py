@@ -1,0 +1,157 @@
+"""Signed distances: random pairs of every kind against independent references, signs and
+depths under penetration, gradients against finite differences, and error messages."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import eosma
+from eosma.collision import CollisionModel, Scene, distances
+from eosma.collision._kernels import pair_distances
+from eosma.collision.scene import BOX, CAPSULE, CYLINDER, HALFSPACE, SPHERE
+
+from . import brute
+
+CUROBO = Path(__file__).resolve().parents[1] / "data" / "curobo"
+
+
+def _pairs(rng, kind, n, capsule=True):
+    """Random robot segments (n, 6), radii, and obstacles of ``kind`` (poses, sizes)."""
+    R = Rotation.random(n, random_state=rng).as_matrix()
+    pose = np.concatenate([R, rng.normal(scale=0.05, size=(n, 3, 1))], axis=2)
+    dims = np.zeros((n, 3))
+    if kind == BOX:
+        dims[:] = rng.uniform(0.01, 0.3, (n, 3))
+    elif kind != HALFSPACE:
+        dims[:, 0] = rng.uniform(0.01, 0.2, n)
+        dims[:, 1] = rng.uniform(0.01, 0.3, n) if kind != SPHERE else 0.0
+    c = pose[:, :, 3] + rng.normal(scale=0.25, size=(n, 3))
+    axis = rng.normal(size=(n, 3))
+    axis *= rng.uniform(0.0, 0.3, (n, 1)) * capsule / np.linalg.norm(axis, axis=1, keepdims=True)
+    return np.hstack([c - axis, c + axis]), pose, dims
+
+
+def _local(ends, pose):
+    return np.einsum("rc,kr->kc", pose[:, :3], ends.reshape(2, 3) - pose[:, 3])
+
+
+def _mine(kind, ends, pose, dims):
+    out = np.empty((len(ends), 5))
+    pair_distances(np.full(len(ends), kind, dtype=np.int64), ends, pose, dims, out)
+    return out
+
+
+def _reference(kind, a, b, dims):
+    if kind in (SPHERE, CAPSULE):
+        h = np.array([0.0, 0.0, dims[1] if kind == CAPSULE else 0.0])
+        return brute.segment_segment(a, b, -h, h) - dims[0]
+    if kind == HALFSPACE:
+        return min(a[2], b[2])
+    if kind == BOX:
+        sep = brute.segment_box(a, b, dims)
+        if sep > 1e-12:
+            return sep
+        return -brute.depth(a, b, lambda n: np.abs(n) @ dims)
+    sep = brute.segment_cylinder(a, b, dims[0], dims[1])
+    if sep > 0:
+        return sep
+    return -brute.depth(a, b, lambda n: dims[1] * np.abs(n[:, 2])
+                        + dims[0] * np.hypot(n[:, 0], n[:, 1]))
+
+
+@pytest.mark.parametrize("kind", [SPHERE, CAPSULE, BOX, CYLINDER, HALFSPACE])
+def test_random_pairs_match_independent_references(kind):
+    rng = np.random.default_rng(100 + kind)
+    n = 60
+    ends, pose, dims = _pairs(rng, kind, n)
+    ends[:n // 3, 3:] = ends[:n // 3, :3]  # a third are spheres
+    out = _mine(kind, ends, pose, dims)
+    inside = 0
+    for i in range(n):
+        loc = _local(ends[i], pose[i])
+        ref = _reference(kind, loc[0], loc[1], dims[i])
+        inside += ref < 0
+        # separated: exact references; penetrating: the brute force is an upper bound on the
+        # depth, converged to about 1e-10
+        assert out[i, 0] == pytest.approx(ref, abs=1e-9 if ref < 0 else 1e-12), (i, ref)
+    assert 0 < inside < n  # both regimes were drawn
+
+
+@pytest.mark.parametrize("kind", [SPHERE, CAPSULE, BOX, CYLINDER, HALFSPACE])
+def test_a_penetrating_shape_moved_by_its_depth_along_n_just_touches(kind):
+    """The depth is a separating translation: moving the segment by −d along n leaves it
+    touching (distance 0), moving it 1 % less leaves it inside."""
+    rng = np.random.default_rng(200 + kind)
+    ends, pose, dims = _pairs(rng, kind, 400)
+    out = _mine(kind, ends, pose, dims)
+    pen = out[:, 0] < -1e-6
+    assert pen.sum() > 20
+    for frac, check in ((1.0, lambda d: np.abs(d) < 1e-12), (0.99, lambda d: d < 0)):
+        moved = ends[pen] - frac * out[pen, :1] * np.tile(out[pen, 1:4], 2)
+        after = _mine(kind, np.ascontiguousarray(moved), pose[pen], dims[pen])[:, 0]
+        assert np.all(check(after)), after[~check(after)]
+
+
+def _near_scene(chain, q, rng):
+    """Obstacles of every kind placed near random points of the arm at q."""
+    from eosma.collision import geometry_of
+    from eosma.collision.place import world_shapes
+
+    a, b = world_shapes(chain, geometry_of(chain), q)
+    pts = (a + b)[rng.choice(len(a), 5, replace=False)] / 2 + rng.normal(scale=0.1, size=(5, 3))
+    quat = Rotation.random(5, random_state=rng).as_quat(scalar_first=True)
+    return (Scene().add_sphere("s", pts[0], 0.05)
+            .add_capsule("c", 0.04, pts[1] - 0.1, pts[1] + 0.1)
+            .add_box("b", (0.1, 0.2, 0.15), [*pts[2], *quat[2]])
+            .add_cylinder("y", 0.06, 0.2, [*pts[3], *quat[3]])
+            .add_halfspace("h", rng.normal(size=3), pts[4]))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_gradients_match_finite_differences(seed):
+    rng = np.random.default_rng(seed)
+    chain = eosma.get_robot("panda")
+    q = chain.random_q(rng)
+    model = CollisionModel(chain, _near_scene(chain, q, rng))
+    rep = model.distances(q, gradient=True)
+    h = 1e-6
+    fd = np.empty_like(rep.gradient)
+    for j in range(chain.dof):
+        dq = np.zeros(chain.dof)
+        dq[j] = h
+        fd[:, j] = (model.distances(q + dq).values - model.distances(q - dq).values) / (2 * h)
+    err = np.abs(fd - rep.gradient).max(axis=1)
+    # a few rows may sit on a kink (the witness switching ends or faces); nearly all are smooth
+    assert np.mean(err < 1e-6) > 0.97, np.sort(err)[-5:]
+    assert np.median(err) < 1e-8
+    assert np.any(rep.gradient[-len(model.pairs_self):] != 0)  # self rows too
+
+
+def test_report_and_the_curobo_scene():
+    chain = eosma.get_robot("panda")
+    scene = Scene.from_yaml(CUROBO / "collision_test.yml")
+    q = chain.named_configurations["ready"]
+    rep = distances(chain, q, scene)
+    assert rep.closest == ("panda_link1", "table") and rep.min_distance < 0
+    mine = distances(chain, q, scene, ignore_world=["panda_link0", "panda_link1"])
+    assert all(p[0] not in ("panda_link0", "panda_link1") for p in mine.pairs[:-28])
+    assert mine.min_distance > 0 and mine.colliding() == []
+    free = distances(chain, q, None)
+    assert len(free.pairs) == 28 and free.min_distance > 0  # the ready pose is self-free
+    assert rep.colliding()[0][:2] == rep.closest
+
+
+def test_distance_errors_are_clear():
+    chain = eosma.get_robot("panda")
+    with pytest.raises(ValueError, match="q must be one vector of 7 joint values"):
+        distances(chain, np.zeros(6))
+    with pytest.raises(TypeError, match=r"scene must be an eosma\.Scene"):
+        distances(chain, np.zeros(7), "table.yml")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="has no collision geometry"):
+        distances(eosma.get_robot("iiwa14"), np.zeros(7))
+    with pytest.raises(ValueError, match="ignore_world names links without shapes: nope"):
+        distances(chain, np.zeros(7), ignore_world=["nope"])
