@@ -9,15 +9,15 @@ from scipy.optimize import lsq_linear
 def segment_segment(a, b, c, e) -> float:
     """min |a + s(b − a) − c − t(e − c)| over the unit square, by bounded least squares."""
     A = np.column_stack([b - a, -(e - c)])
-    res = lsq_linear(A, c - a, bounds=([0, 0], [1, 1]), tol=1e-15, lsmr_tol="auto")
+    res = lsq_linear(A, c - a, bounds=([0, 0], [1, 1]), method="bvls", tol=1e-15)
     return float(np.linalg.norm(A @ res.x - (c - a)))
 
 
 def segment_box(a, b, half) -> float:
     """min |a + t(b − a) − x| over t in [0, 1] and x in the box, by bounded least squares."""
     A = np.column_stack([b - a, -np.eye(3)])
-    res = lsq_linear(A, -a, bounds=(np.r_[0.0, -half], np.r_[1.0, half]), tol=1e-15,
-                     lsmr_tol="auto")
+    res = lsq_linear(A, -a, bounds=(np.r_[0.0, -half], np.r_[1.0, half]), method="bvls",
+                     tol=1e-15)
     return float(np.linalg.norm(A @ res.x + a))
 
 

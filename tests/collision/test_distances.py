@@ -66,7 +66,7 @@ def _reference(kind, a, b, dims):
 @pytest.mark.parametrize("kind", [SPHERE, CAPSULE, BOX, CYLINDER, HALFSPACE])
 def test_random_pairs_match_independent_references(kind):
     rng = np.random.default_rng(100 + kind)
-    n = 60
+    n = 150
     ends, pose, dims = _pairs(rng, kind, n)
     ends[:n // 3, 3:] = ends[:n // 3, :3]  # a third are spheres
     out = _mine(kind, ends, pose, dims)
@@ -155,3 +155,17 @@ def test_distance_errors_are_clear():
         distances(eosma.get_robot("iiwa14"), np.zeros(7))
     with pytest.raises(ValueError, match="ignore_world names links without shapes: nope"):
         distances(chain, np.zeros(7), ignore_world=["nope"])
+
+
+def test_segments_apart_from_boxes_match_bounded_least_squares():
+    """Many more box pairs than above (the piecewise minimiser's kinks are where bugs hide)."""
+    rng = np.random.default_rng(9)
+    n = 1500
+    ends, pose, dims = _pairs(rng, BOX, n)
+    out = _mine(BOX, ends, pose, dims)
+    apart = np.flatnonzero(out[:, 0] > 0)
+    assert len(apart) > 1000
+    for i in apart:
+        loc = _local(ends[i], pose[i])
+        assert out[i, 0] == pytest.approx(brute.segment_box(loc[0], loc[1], dims[i]),
+                                          abs=1e-12), i

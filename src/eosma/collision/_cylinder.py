@@ -2,9 +2,10 @@
 dispatcher over every obstacle kind (see :mod:`eosma.collision._primitives`).
 
 Outside: the squared distance to a convex set is convex along the segment, so its derivative
-``φ(t) = (s(t) − P(s(t)))·(b − a)`` (P: the projection onto the cylinder) is non-decreasing; a
-safeguarded Newton iteration on a bracket finds its root to the last bits of t, and the
-distance, flat there, is exact to rounding. Inside: the depth is the smallest support gap
+``φ(t) = (s(t) − P(s(t)))·(b − a)`` (P: the projection onto the cylinder) is non-decreasing;
+Newton steps safeguarded by Illinois regula falsi on a bracket find its root until the squared
+distance can be off by 1e-26 m² at most, so the distance is exact to rounding. Inside: the
+depth is the smallest support gap
 over the cylinder's face normals (±z, radial at either end) and the great circle of normals
 perpendicular to the segment (sampled, then golden-section refined), the normals that can
 minimise the support function of cylinder ⊕ segment.
@@ -26,7 +27,8 @@ from eosma.collision._primitives import (
     to_segment,
 )
 
-_CIRCLE = 48  # samples of the great circle of normals ⊥ the segment
+_CIRCLE = 24  # samples of the great circle of normals ⊥ the segment
+_REFINE = 40  # golden-section steps: the bracket shrinks to 1e-9 rad, the value's error ~θ²
 _GOLD = 0.6180339887498949
 
 
@@ -111,7 +113,7 @@ def _depth(a0, a1, a2, b0, b1, b2, R, h):
     x1, x2 = hi - _GOLD * (hi - lo), lo + _GOLD * (hi - lo)
     g1 = _circle_gap(x1, e0, e1, e2, f0, f1, f2, R, h, a0, a1, a2, b0, b1, b2)[0]
     g2 = _circle_gap(x2, e0, e1, e2, f0, f1, f2, R, h, a0, a1, a2, b0, b1, b2)[0]
-    for _ in range(64):
+    for _ in range(_REFINE):
         if g1 <= g2:
             hi, x2, g2 = x2, x1, g1
             x1 = hi - _GOLD * (hi - lo)
@@ -120,7 +122,7 @@ def _depth(a0, a1, a2, b0, b1, b2, R, h):
             lo, x1, g1 = x1, x2, g2
             x2 = lo + _GOLD * (hi - lo)
             g2 = _circle_gap(x2, e0, e1, e2, f0, f1, f2, R, h, a0, a1, a2, b0, b1, b2)[0]
-    for theta in (k_best * step, x1 if g1 <= g2 else x2):
+    for theta in (0.0, math.pi, x1 if g1 <= g2 else x2):  # the kinks (n ⊥ z), the refined
         g, n0, n1, n2, t = _circle_gap(theta, e0, e1, e2, f0, f1, f2, R, h,
                                        a0, a1, a2, b0, b1, b2)
         if g < best:
@@ -150,6 +152,41 @@ def _meets(a0, a1, a2, d0, d1, d2, R, h):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
+def _root(f0, f1, a0, a1, a2, d0, d1, d2, R, h):
+    """The root of φ on [0, 1] (φ(0) < 0 < φ(1)): Newton steps inside the bracket, else
+    Illinois regula falsi; done when the squared distance can be off by 1e-26 m² at most
+    (|φ|·bracket), or the bracket is a few ulps wide."""
+    lo, hi, flo, fhi = 0.0, 1.0, f0, f1
+    t = -f0 / (f1 - f0)
+    side = 0
+    for _ in range(100):
+        f, fp = _phi(t, a0, a1, a2, d0, d1, d2, R, h)
+        if f == 0.0:
+            break
+        if f < 0.0:
+            lo, flo = t, f
+            if side == -1:
+                fhi *= 0.5
+            side = -1
+        else:
+            hi, fhi = t, f
+            if side == 1:
+                flo *= 0.5
+            side = 1
+        if abs(f) * (hi - lo) <= 1e-26 or hi - lo <= 4e-16:
+            break
+        tn = t - f / fp if fp > 0.0 else -1.0
+        if not lo < tn < hi:
+            tn = (lo * fhi - hi * flo) / (fhi - flo)
+            if not lo < tn < hi:
+                tn = 0.5 * (lo + hi)
+        if tn == t:
+            break
+        t = tn
+    return t
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def to_cylinder(a0, a1, a2, b0, b1, b2, R, h):
     """The segment to the cylinder (see the module text)."""
     d0, d1, d2 = b0 - a0, b1 - a1, b2 - a2
@@ -162,24 +199,7 @@ def to_cylinder(a0, a1, a2, b0, b1, b2, R, h):
     elif f1 <= 0.0:
         t = 1.0
     else:
-        lo, hi = 0.0, 1.0
-        t = -f0 / (f1 - f0)
-        for _ in range(100):
-            f, fp = _phi(t, a0, a1, a2, d0, d1, d2, R, h)
-            if f == 0.0:
-                break
-            if f < 0.0:
-                lo = t
-            else:
-                hi = t
-            if hi - lo <= 4e-16:
-                break
-            tn = t - f / fp if fp > 0.0 else -1.0
-            if not lo < tn < hi:
-                tn = 0.5 * (lo + hi)
-            if tn == t:
-                break
-            t = tn
+        t = _root(f0, f1, a0, a1, a2, d0, d1, d2, R, h)
     d, n0, n1, n2 = _point(a0 + t * d0, a1 + t * d1, a2 + t * d2, R, h)
     if d > 0.0:
         return d, n0, n1, n2, t

@@ -89,11 +89,11 @@ def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind
     if grad:
         G[:, :] = 0.0
     C = checked.shape[0]
+    loc = np.empty(6)
     for i in range(C):
         s = checked[i]
         for w in range(W):
             T = wpose[w]
-            loc = np.empty(6)
             for e in range(2):
                 x = P[s, 3 * e] - T[0, 3]
                 y = P[s, 3 * e + 1] - T[1, 3]
@@ -137,9 +137,9 @@ def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind
 def pair_distances(kind, ends, pose, dims, out):
     """For checks: segment ``ends[i]`` (6,) in the world to obstacle i (``kind[i]``,
     ``pose[i]`` 3×4, ``dims[i]``) → ``out[i] = (d, nx, ny, nz, t)``, n in the world."""
+    loc = np.empty(6)
     for i in range(kind.shape[0]):
         T = pose[i]
-        loc = np.empty(6)
         for e in range(2):
             x = ends[i, 3 * e] - T[0, 3]
             y = ends[i, 3 * e + 1] - T[1, 3]
@@ -152,3 +152,14 @@ def pair_distances(kind, ends, pose, dims, out):
         for r in range(3):
             out[i, 1 + r] = T[r, 0] * l0 + T[r, 1] * l1 + T[r, 2] * l2
         out[i, 4] = t
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def scene_distances_batch(frames, jtypes, Q, body, ends, radius, checked, pairs, wkind, wpose,
+                          wdims, D):
+    """:func:`scene_distances` for every row of ``Q`` (M, n) into the rows of ``D`` (M, P),
+    without gradients (a population's clearances in one call)."""
+    G = np.empty((0, jtypes.shape[0]))
+    for m in range(Q.shape[0]):
+        scene_distances(frames, jtypes, Q[m], body, ends, radius, checked, pairs, wkind, wpose,
+                        wdims, D[m], G, False)

@@ -87,12 +87,59 @@ def _box_gap2(x, y, z, e0, e1, e2):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
-def _cross(a, d, plane):
-    """Where a + t·d crosses ``plane`` inside (0, 1), else 2 (no piece starts there)."""
-    if d == 0.0:
-        return 2.0
-    t = (plane - a) / d
-    return t if 0.0 < t < 1.0 else 2.0
+def _piece(t, a0, a1, a2, d0, d1, d2, e0, e1, e2):
+    """The quadratic piece of the squared gap at t: f' = 2·qa·t + qb there, and a code of
+    which side of each slab the point lies (equal codes: the same piece)."""
+    qa, qb, code = 0.0, 0.0, 0
+    for k in range(3):
+        dk = (d0, d1, d2)[k]
+        ak = (a0, a1, a2)[k]
+        ek = (e0, e1, e2)[k]
+        x = ak + t * dk
+        code *= 3
+        if x > ek:
+            qa += dk * dk
+            qb += 2.0 * dk * (ak - ek)
+            code += 2
+        elif x < -ek:
+            qa += dk * dk
+            qb += 2.0 * dk * (ak + ek)
+            code += 1
+    return qa, qb, code
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+def _box_root(a0, a1, a2, d0, d1, d2, e0, e1, e2):
+    """The minimiser over [0, 1] of the convex piecewise-quadratic squared gap: Newton steps
+    (each the exact minimiser of the current piece) inside a bracket on its derivative, else
+    bisection; exact once a step lands in the piece it was taken from."""
+    qa, qb, _ = _piece(0.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+    if qb >= 0.0:
+        return 0.0
+    qa, qb, _ = _piece(1.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+    if 2.0 * qa + qb <= 0.0:
+        return 1.0
+    lo, hi, t = 0.0, 1.0, 0.5
+    for _ in range(64):
+        qa, qb, code = _piece(t, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+        g = 2.0 * qa * t + qb
+        if g == 0.0:
+            return t
+        if g < 0.0:
+            lo = t
+        else:
+            hi = t
+        if qa > 0.0:
+            tn = -qb / (2.0 * qa)
+            if lo < tn < hi:  # a piece's minimiser at the bracket's end is a kink: bisect
+                if _piece(tn, a0, a1, a2, d0, d1, d2, e0, e1, e2)[2] == code:
+                    return tn
+                t = tn
+                continue
+        if hi - lo <= 4e-16:
+            return t
+        t = 0.5 * (lo + hi)
+    return t
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
@@ -110,40 +157,13 @@ def _support_gap(nx, ny, nz, hc, a0, a1, a2, b0, b1, b2):
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def to_box(a0, a1, a2, b0, b1, b2, e0, e1, e2):
     """The segment to the box of half-sizes e: apart (slab clipping says so), the exact minimum
-    of the convex piecewise-quadratic squared gap (breakpoints where a coordinate crosses a face
-    plane); meeting it, the depth over the normals of the zonotope box ⊕ segment (3 faces, 3 edge
-    crossings, both signs)."""
+    of the convex piecewise-quadratic squared gap (:func:`_box_root`); meeting it, the depth
+    over the normals of the zonotope box ⊕ segment (3 faces, 3 edge crossings, both signs)."""
     d0, d1, d2 = b0 - a0, b1 - a1, b2 - a2
     if _clips_box(a0, a1, a2, d0, d1, d2, e0, e1, e2):
         return _box_depth(a0, a1, a2, b0, b1, b2, e0, e1, e2)
-    ts = (0.0, 1.0, _cross(a0, d0, -e0), _cross(a0, d0, e0), _cross(a1, d1, -e1),
-          _cross(a1, d1, e1), _cross(a2, d2, -e2), _cross(a2, d2, e2))
-    best, tb = math.inf, 0.0
-    for i in range(8):
-        lo = ts[i]
-        if lo >= 1.0:
-            continue
-        hi = 1.0
-        for j in range(8):
-            if lo < ts[j] < hi:
-                hi = ts[j]
-        m = 0.5 * (lo + hi)
-        qa, qb = 0.0, 0.0  # the piece's quadratic qa·t² + qb·t + …
-        for k in range(3):
-            dk = (d0, d1, d2)[k]
-            ak = (a0, a1, a2)[k]
-            ek = (e0, e1, e2)[k]
-            x = ak + m * dk
-            if x > ek:
-                qa += dk * dk
-                qb += 2.0 * dk * (ak - ek)
-            elif x < -ek:
-                qa += dk * dk
-                qb += 2.0 * dk * (ak + ek)
-        t = lo if qa <= 0.0 else min(max(-qb / (2.0 * qa), lo), hi)
-        g = _box_gap2(a0 + t * d0, a1 + t * d1, a2 + t * d2, e0, e1, e2)
-        if g < best:
-            best, tb = g, t
+    tb = _box_root(a0, a1, a2, d0, d1, d2, e0, e1, e2)
+    best = _box_gap2(a0 + tb * d0, a1 + tb * d1, a2 + tb * d2, e0, e1, e2)
     if best > 0.0:
         x, y, z = a0 + tb * d0, a1 + tb * d1, a2 + tb * d2
         gx = x - min(max(x, -e0), e0)
