@@ -111,10 +111,10 @@ def _near_scene(chain, q, rng):
             .add_halfspace("h", rng.normal(size=3), pts[4]))
 
 
-@pytest.mark.parametrize("seed", range(3))
-def test_gradients_match_finite_differences(seed):
+@pytest.mark.parametrize(("robot", "seed"), [("panda", 0), ("panda", 1), ("iiwa14", 2)])
+def test_gradients_match_finite_differences(robot, seed):
     rng = np.random.default_rng(seed)
-    chain = eosma.get_robot("panda")
+    chain = eosma.get_robot(robot)
     q = chain.random_q(rng)
     model = CollisionModel(chain, _near_scene(chain, q, rng))
     rep = model.distances(q, gradient=True)
@@ -152,7 +152,7 @@ def test_distance_errors_are_clear():
     with pytest.raises(TypeError, match=r"scene must be an eosma\.Scene"):
         distances(chain, np.zeros(7), "table.yml")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="has no collision geometry"):
-        distances(eosma.get_robot("iiwa14"), np.zeros(7))
+        distances(eosma.get_robot("paper7dof"), np.zeros(7))
     with pytest.raises(ValueError, match="ignore_world names links without shapes: nope"):
         distances(chain, np.zeros(7), ignore_world=["nope"])
 

@@ -189,3 +189,29 @@ def test_body_frames_end_at_fk():
     M = np.eye(4)
     M[:3] = chain.frames[-1]
     assert np.allclose(F[-1] @ M, chain.fk(q), atol=1e-12)
+
+
+def test_the_builtin_iiwa_sits_on_the_urdf_links():
+    """The built-in iiwa14's capsules, placed by the DH chain, equal their ends in the URDF
+    link frames placed by yourdfpy's FK of tests/data/lbr_iiwa.urdf (the URDF the meshes were
+    fitted in), at random joint values."""
+    import yourdfpy
+
+    from eosma.collision.builtin import _IIWA
+
+    chain = eosma.get_robot("iiwa14")
+    geo = geometry_of(chain)
+    robot = yourdfpy.URDF.load(str(DATA / "lbr_iiwa.urdf"), load_meshes=False,
+                               build_collision_scene_graph=False, load_collision_meshes=False)
+    names = [j.name for j in robot.robot.joints if j.type != "fixed"]
+    rng = np.random.default_rng(13)
+    for _ in range(3):
+        q = chain.random_q(rng)
+        robot.update_cfg(dict(zip(names, q, strict=True)))
+        a, b = world_shapes(chain, geo, q)
+        for k, (ea, eb, _, _) in enumerate(_IIWA):
+            L = robot.get_transform(f"lbr_iiwa_link_{k}", "lbr_iiwa_link_0")
+            assert np.allclose(a[k], L[:3, :3] @ ea + L[:3, 3], atol=1e-9, rtol=0)
+            assert np.allclose(b[k], L[:3, :3] @ eb + L[:3, 3], atol=1e-9, rtol=0)
+    assert geo.max_inflation == pytest.approx(0.1036)
+    assert np.abs(np.diff(geo.body[geo.pairs], axis=1)).min() >= 2

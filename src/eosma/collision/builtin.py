@@ -7,6 +7,11 @@ rounded angles, 1.57 for π/2, which tilt a cylinder's axis by 8e-4 rad, under 1
 ends). Fingers held open (0.04 m each). Self pairs: adjacent links skipped, and the
 ``disable_collisions`` pairs of its ``panda.srdf``. ``tests/collision`` checks both against
 copies of the files in ``tests/data``.
+
+``iiwa14``: one capsule per link around pybullet_data's ``kuka_iiwa/model.urdf`` collision
+meshes (the URDF of ``tests/data/lbr_iiwa.urdf``), fitted by ``benchmarks/derive_iiwa_capsules.py``
+(every vertex inside; their inflation, the largest distance from a capsule's surface to its
+mesh, is 0.036–0.104 m). Adjacent links skipped; no other pair touches at q = 0.
 """
 
 from __future__ import annotations
@@ -58,6 +63,32 @@ _PANDA_OFF = {
 }
 
 
+# link → capsules (end, end, radius, inflation) in the link's URDF frame (lbr_iiwa_link_i)
+_IIWA = (
+    ((-0.004972, -0.004542, 0.043998), (-0.047508, 0.030686, 0.054356), 0.146255, 0.1036),
+    ((-0.000425, -0.001793, 0.052989), (0.001763, -0.053118, 0.202715), 0.102192, 0.0762),
+    ((-0.001346, -0.001836, 0.060428), (0.000533, 0.133288, 0.010123), 0.105869, 0.0799),
+    ((0.000366, -0.001962, 0.049228), (-0.000391, 0.052553, 0.216726), 0.085748, 0.059),
+    ((-0.000225, 0.137305, 0.003526), (7.6e-05, -0.00515, 0.053411), 0.085832, 0.0585),
+    ((0.000506, -0.003639, 0.03361), (-0.000976, 0.070988, 0.188306), 0.079276, 0.0815),
+    ((0.001114, 0.052295, -0.024779), (7.6e-05, -0.012648, -0.000578), 0.081937, 0.0538),
+    ((-0.002895, -0.000265, 0.021527), (0.000279, -7.4e-05, 0.021519), 0.056233, 0.0364),
+)
+# each URDF link frame in iiwa14()'s body of the same index (measured by the script: z offsets
+# and half turns about z)
+_IIWA_LINK = ((0.0, 0.0), (0.1575, 0.0), (0.0, np.pi), (0.2045, 0.0), (0.0, 0.0),
+              (0.1845, np.pi), (0.0, np.pi), (0.081, 0.0))
+
+
+def iiwa_geometry() -> RobotGeometry:
+    """The iiwa 14's 8 capsules on :func:`~eosma.kinematics.robots.iiwa14`'s bodies."""
+    shapes = []
+    for k, ((a, b, r, inflation), (z, turn)) in enumerate(zip(_IIWA, _IIWA_LINK, strict=True)):
+        T = transform((0.0, 0.0, z), (0.0, 0.0, turn))
+        shapes.append(Shape(f"lbr_iiwa_link_{k}", k, _point(T, a), _point(T, b), r, inflation))
+    return build_geometry(shapes, 7)
+
+
 def _panda_link_frames() -> dict[str, tuple[int, np.ndarray]]:
     """Each Panda link's body and frame in it, for :func:`~eosma.kinematics.robots.panda`."""
     frames = {"panda_link0": (0, np.eye(4))}
@@ -85,7 +116,7 @@ def panda_geometry() -> RobotGeometry:
     return build_geometry(shapes, 7, disabled=_PANDA_OFF)
 
 
-_BUILTIN = {"panda": panda_geometry}
+_BUILTIN = {"panda": panda_geometry, "iiwa14": iiwa_geometry}
 _MADE: dict[str, RobotGeometry] = {}
 
 
