@@ -1,13 +1,13 @@
-"""Command line: ``eosma robots | fk | solve | pareto | simulate | path | warmup | demo`` (and the
-``bench`` commands). Exit 0 on success, 1 when a solve misses the success rule (the best found
-is still printed or written), 2 for bad input.
+"""Command line: ``eosma robots | fk | check | solve | pareto | simulate | path | warmup | demo``
+(and the ``bench`` commands). Exit 0 on success, 1 when a solve misses the success rule (the
+best found is still printed or written), 2 for bad input.
 
 One module a job: :mod:`~eosma.cli.parser` the argument parser, :mod:`~eosma.cli.io` the edge
 checks every command shares, :mod:`~eosma.cli.common` units, robot and target options,
 :mod:`~eosma.cli.rows` row files, and the commands in :mod:`~eosma.cli.solve` (robots, fk,
-solve), :mod:`~eosma.cli.motion` (simulate, path), :mod:`~eosma.cli.pareto`,
-:mod:`~eosma.cli.demo` (demo, warmup) and :mod:`~eosma.cli.bench` (bench run, report,
-compare). Light at import: the solvers, SciPy and matplotlib load
+solve), :mod:`~eosma.cli.check` (check), :mod:`~eosma.cli.motion` (simulate, path),
+:mod:`~eosma.cli.pareto`, :mod:`~eosma.cli.demo` (demo, warmup) and :mod:`~eosma.cli.bench`
+(bench run, report, compare). Light at import: the solvers, SciPy and matplotlib load
 only when a command runs."""
 
 from __future__ import annotations

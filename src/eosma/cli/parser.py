@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 
+from eosma.cli.check import cmd_check
 from eosma.cli.common import ANGLE_UNITS, DEFAULT_ROBOT, EQ26_HELP, LENGTH_UNITS
 from eosma.cli.demo import cmd_demo, cmd_warmup
 from eosma.cli.io import SEED, Parser, file_name, integer, real
@@ -60,8 +61,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="eosma", description="Inverse kinematics of redundant arms with EOSMA.")
     parser.add_argument("--version", action="version", version=f"eosma {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for add in (add_robots_parser, add_fk_parser, add_solve_parser, add_pareto_parser,
-                add_simulate_parser, add_path_parser, add_warmup_parser, add_demo_parser):
+    for add in (add_robots_parser, add_fk_parser, add_check_parser, add_solve_parser,
+                add_pareto_parser, add_simulate_parser, add_path_parser, add_warmup_parser,
+                add_demo_parser):
         add(sub)
 
     from eosma.cli.bench import add_bench_commands
@@ -94,6 +96,36 @@ def add_fk_parser(sub) -> None:
     p.add_argument("--length-unit", choices=tuple(LENGTH_UNITS), default="m",
                    help="unit of the printed position (default m)")
     p.set_defaults(func=cmd_fk)
+
+
+def add_check_parser(sub) -> None:
+    p = sub.add_parser(
+        "check", help="signed distances of a joint vector to a scene and to itself",
+        description="The signed distances (m; negative: penetration depth) of --q's robot "
+                    "shapes to the obstacles of --scene (cuRobo's world YAML) and between its "
+                    "own links; exit 1 when a pair is closer than --margin.",
+        epilog="example:\n  eosma check --robot panda --scene table.yml --q 0 -0.8 0 -2.4 0 "
+               "1.6 0.8")
+    add_robot_args(p)
+    p.add_argument("--srdf", metavar="FILE", type=file_name,
+                   help="with --urdf: an SRDF whose disable_collisions pairs are not checked")
+    p.add_argument("--q", nargs="+", type=real(), required=True, metavar="Q",
+                   help="joint values, one per joint")
+    p.add_argument("--scene", metavar="FILE", type=file_name,
+                   help="obstacles in cuRobo's world YAML (cuboid, sphere, capsule, cylinder; "
+                        "and halfspace)")
+    p.add_argument("--margin", type=real(), default=0.0,
+                   help="pairs closer than this (m) count as in collision (default 0)")
+    p.add_argument("--ignore-world", nargs="+", metavar="LINK",
+                   help="links not checked against the scene (a base on the table)")
+    p.add_argument("--no-self", action="store_true", help="leave out the self pairs")
+    p.add_argument("--angle-unit", choices=ANGLE_UNITS, default="rad",
+                   help="unit of --q (default rad)")
+    p.add_argument("--show", type=integer(1, 10**6), default=10,
+                   help="pairs in collision listed (default 10)")
+    p.add_argument("--json", action="store_true",
+                   help="print JSON: min_distance, closest, in_collision, distances")
+    p.set_defaults(func=cmd_check)
 
 
 def add_solve_parser(sub) -> None:
