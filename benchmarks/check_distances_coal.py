@@ -141,7 +141,9 @@ def main() -> None:
                 berr = np.abs(mine - brute)
                 bpen = brute < 0
                 b_sep, b_pen = berr[~bpen].max(initial=0.0), berr[bpen].max(initial=0.0)
-                line += f"   brute force: sep {b_sep:.3e}, pen {b_pen:.3e} ({bpen.mean():.1%})"
+                line += (f"   brute force: sep {b_sep:.3e}, pen {b_pen:.3e} ({bpen.mean():.1%}); "
+                         f"coal off by > 1e-9 on {(err > 1e-9).sum()} pairs, brute force "
+                         f"agrees there to {berr[err > 1e-9].max(initial=0.0):.1e}")
                 sep_max, pen_max = b_sep, b_pen
             worst = max(worst, sep_max, pen_max)
             print(line)

@@ -23,6 +23,7 @@ from eosma.collision._primitives import (
     SPHERE,
     _support_gap,
     _unit_or,
+    segment_segment,
     to_box,
     to_segment,
 )
@@ -153,11 +154,14 @@ def _meets(a0, a1, a2, d0, d1, d2, R, h):
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def _root(f0, f1, a0, a1, a2, d0, d1, d2, R, h):
-    """The root of φ on [0, 1] (φ(0) < 0 < φ(1)): Newton steps inside the bracket, else
-    Illinois regula falsi; done when the squared distance can be off by 1e-26 m² at most
-    (|φ|·bracket), or the bracket is a few ulps wide."""
+    """The root of φ on [0, 1] (φ(0) < 0 < φ(1)), from the segment's point nearest the axis:
+    Newton steps inside the bracket, else Illinois regula falsi; done when the squared
+    distance can be off by 1e-26 m² at most (|φ|·bracket), or the bracket is a few ulps
+    wide."""
     lo, hi, flo, fhi = 0.0, 1.0, f0, f1
-    t = -f0 / (f1 - f0)
+    t = segment_segment(a0, a1, a2, a0 + d0, a1 + d1, a2 + d2, 0.0, 0.0, -h, 0.0, 0.0, h)[0]
+    if not 0.0 < t < 1.0:
+        t = -f0 / (f1 - f0)
     side = 0
     for _ in range(100):
         f, fp = _phi(t, a0, a1, a2, d0, d1, d2, R, h)
