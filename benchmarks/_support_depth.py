@@ -4,9 +4,9 @@ zooming refinement), for pairs where coal's answer is not the penetration depth.
 Separated: the smallest exact point–cylinder distance along the segment (a grid of t, then a
 zooming grid around the best). Penetrating: the smallest support gap h_C(n) − min(n·a, n·b)
 over unit normals n (a Fibonacci sphere, then a pattern search on a tangent grid around five
-far-apart starts, and apart on the great circle ⊥ the segment, where the gap has a ridge),
-which is the depth of the origin in cylinder ⊕ (−segment), the definition of the penetration
-depth. Vectorised over pairs.
+far-apart starts; apart, dense searches on the great circles ⊥ the segment and ⊥ the axis,
+where the gap has ridges, and at ±z, the tips of its cone), which is the depth of the origin
+in cylinder ⊕ (−segment), the definition of the penetration depth. Vectorised over pairs.
 """
 
 from __future__ import annotations
@@ -78,14 +78,19 @@ def depth(a: np.ndarray, b: np.ndarray, R: np.ndarray, h: np.ndarray) -> np.ndar
             n = np.where(stay[:, None], n, cand[np.arange(N), pick])
             step = np.where(stay, 0.5 * step, step)
         result = np.minimum(result, _gap(n[:, None], a, b, R, h)[:, 0])
-    return np.minimum(result, _circle(a, b, R, h))
+    horizontal = np.broadcast_to([[0.0, 0.0, 1.0]], a.shape)  # the ridge n_z = 0 of h_C
+    poles = np.broadcast_to([[[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]], (N, 2, 3))  # its cone tips
+    result = np.minimum(result, _gap(poles, a, b, R, h).min(axis=1))
+    return np.minimum(np.minimum(result, _circle(a, b, R, h, b - a)),
+                      _circle(a, b, R, h, horizontal))
 
 
-def _circle(a: np.ndarray, b: np.ndarray, R: np.ndarray, h: np.ndarray) -> np.ndarray:
-    """The gap's minimum on the great circle n·(b − a) = 0, where max(g_a, g_b) has its ridge
-    (g_a − g_b = n·(b − a)): a dense grid of angles, then a zooming one."""
+def _circle(a: np.ndarray, b: np.ndarray, R: np.ndarray, h: np.ndarray,
+            d: np.ndarray) -> np.ndarray:
+    """The gap's minimum on the great circle n·d = 0: for d = b − a where max(g_a, g_b) has
+    its ridge (g_a − g_b = n·(b − a)), for d = z where h_C has its own (the |n_z| term); a
+    dense grid of angles, then a zooming one."""
     N = len(a)
-    d = b - a
     length = np.linalg.norm(d, axis=1, keepdims=True)
     u = np.where(length > 1e-12, d / np.maximum(length, 1e-300), [[0.0, 0.0, 1.0]])
     helper = np.where(np.abs(u[:, :1]) < 0.9, [[1.0, 0, 0]], [[0, 1.0, 0]])
