@@ -169,6 +169,8 @@ def test_mesh_links_are_fitted(tmp_path):
         fitted] > 0.2)
     with pytest.raises(URDFError, match="mesh_dir"):
         load_urdf(xml, base_link="panda_link0", tip_link="panda_link8")
+    bare = load_urdf(xml, base_link="panda_link0", tip_link="panda_link8", collision=False)
+    assert bare.geometry is None and np.array_equal(bare.frames, chain.frames)
 
 
 def test_bad_inputs_get_clear_errors(tmp_path):

@@ -25,15 +25,18 @@ from eosma.kinematics.urdf import URDFError, _align_z, _read_xml, load_urdf_tree
 def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str | None = None,
               srdf: str | Path | None = None, name: str | None = None,
               continuous_range: float = np.pi, joint_values: Mapping[str, float] | None = None,
-              mesh_dir: str | Path | None = None, skip_adjacent: bool = True) -> Chain:
+              mesh_dir: str | Path | None = None, skip_adjacent: bool = True,
+              collision: bool = True) -> Chain:
     """A :class:`~eosma.kinematics.Chain` from ``base_link`` to ``tip_link`` of a URDF file
     (or XML string), its ``geometry`` read from the links' ``<collision>`` elements (None when
     the subtree has none). The chain itself is bit for bit
     :func:`eosma.kinematics.urdf.load_urdf`'s. ``srdf``: a file (or XML string) whose
     ``<disable_collisions>`` pairs are not checked; ``mesh_dir``: where meshes are looked for
-    (default: the URDF's folder)."""
+    (default: the URDF's folder); ``collision=False``: the chain alone (no mesh is read)."""
     tree = load_urdf_tree(source, base_link=base_link, tip_link=tip_link, name=name,
                           continuous_range=continuous_range)
+    if not collision:
+        return tree.chain
     base_dir = Path(mesh_dir) if mesh_dir is not None else (
         Path(source).parent if not _is_xml(source) else Path.cwd())
     shapes = _shapes(tree.model, tree.joints, tree.base_link, dict(joint_values or {}),
