@@ -68,7 +68,7 @@ BAD = {
     "cuboid:\n  t: {dims: [1, 1, 1], pose: [0, 0, 0, 1, 0, 0]}\n": "must be 7 numbers, got 6",
     "cuboid:\n  t: {dims: [1, .nan, 1]}\n": "contains NaN or inf",
     "cuboid:\n  t: {dims: [1, 1, 1], pose: [0, 0, 0, 1, 1, 0, 0]}\n": "has norm 1.41421, not 1",
-    "cuboid:\n  t: {dims: [1, 1, 1], color: red}\n": "unknown field\\(s\\) color",
+    "cuboid:\n  t: {dims: [1, 1, 1], size: 2}\n": "unknown field\\(s\\) size",
     "cuboid:\n  t: {dims: [1, 0, 1]}\n": "dims must be a finite number > 0",
     "cylinder:\n  c: {radius: 0.1, pose: [0, 0, 0, 1, 0, 0, 0]}\n": "has no height",
     "- cuboid\n": "the top level must map kinds",
@@ -86,6 +86,11 @@ def test_bad_scene_files_get_one_clear_error(text, tmp_path):
     with pytest.raises(SceneError, match=BAD[text]) as err:
         Scene.from_yaml(path)
     assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_curobo_rendering_fields_are_ignored():
+    s = Scene.from_yaml("cuboid:\n  t: {dims: [1, 1, 1], color: [0.5, 0.5, 0.5, 1.0]}\n")
+    assert s.names == ["t"]
 
 
 def test_scene_errors_in_python():

@@ -22,6 +22,7 @@ _KEYS = {"cuboid": ({"dims", "pose"}, {"dims"}),
          "cylinder": ({"radius", "height", "pose"}, {"radius", "height", "pose"}),
          "halfspace": ({"normal", "point"}, {"normal"})}
 _UNSUPPORTED = {"mesh", "blox", "voxel"}
+_LOOKS = {"color", "texture", "texture_id"}  # cuRobo's rendering fields: ignored
 
 
 def read_scene(scene: Any, source: str | Path) -> Any:
@@ -71,10 +72,10 @@ def scene_from_dict(scene: Any, data: Any, where: str = "scene") -> Any:
             missing = sorted(needed - set(entry))
             if missing:
                 raise SceneError(f"{label} has no {', '.join(missing)}")
-            extra = sorted(set(entry) - allowed)
+            extra = sorted(set(entry) - allowed - _LOOKS)
             if extra:
                 raise SceneError(f"{label}: unknown field(s) {', '.join(map(str, extra))} "
-                                 f"(allowed: {', '.join(sorted(allowed))})")
+                                 f"(allowed: {', '.join(sorted(allowed | _LOOKS))})")
             try:
                 _add(scene, kind, str(name), entry)
             except SceneError as exc:
