@@ -169,3 +169,32 @@ def test_segments_apart_from_boxes_match_bounded_least_squares():
         loc = _local(ends[i], pose[i])
         assert out[i, 0] == pytest.approx(brute.segment_box(loc[0], loc[1], dims[i]),
                                           abs=1e-12), i
+
+
+@pytest.mark.parametrize("robot", ["panda", "iiwa14"])
+def test_the_robot_s_pairs_are_its_placed_shapes_pairs(robot):
+    """The compiled loop (its own FK of the bodies) gives each world pair the distance of the
+    shapes placed by NumPy's FK (place.py), and each self pair the bounded-least-squares
+    distance of the two placed segments less both radii."""
+    from eosma.collision import geometry_of
+    from eosma.collision.place import world_shapes
+
+    rng = np.random.default_rng(21)
+    chain = eosma.get_robot(robot)
+    geo = geometry_of(chain)
+    for _ in range(3):
+        q = chain.random_q(rng)
+        scene = _near_scene(chain, q, rng)
+        rep = CollisionModel(chain, scene).distances(q)
+        a, b = world_shapes(chain, geo, q)
+        k, pose, dims = scene.arrays()
+        W = len(scene)
+        for s in range(geo.n_shapes):
+            ends = np.tile(np.r_[a[s], b[s]], (W, 1))
+            out = np.empty((W, 5))
+            pair_distances(k, np.ascontiguousarray(ends), pose, dims, out)
+            assert np.allclose(rep.values[s * W:(s + 1) * W], out[:, 0] - geo.radius[s],
+                               atol=1e-12, rtol=0)
+        for m, (i, j) in enumerate(geo.pairs):
+            ref = brute.segment_segment(a[i], b[i], a[j], b[j]) - geo.radius[i] - geo.radius[j]
+            assert rep.values[geo.n_shapes * W + m] == pytest.approx(ref, abs=1e-12)
