@@ -19,7 +19,13 @@ def _chain(args: argparse.Namespace):
                               ("--srdf", args.srdf)):
             if value is not None:
                 raise InputError(f"{option} goes with --urdf")
-        return get_robot(DEFAULT_ROBOT if args.robot is None else args.robot)
+        chain = get_robot(DEFAULT_ROBOT if args.robot is None else args.robot)
+        from eosma.collision.builtin import builtin_geometry
+
+        if builtin_geometry(chain) is None:
+            raise InputError(f"robot {chain.name!r} has no collision geometry: give --robot "
+                             "panda or iiwa14, or --urdf FILE with <collision> elements")
+        return chain
     if args.robot is not None:
         raise InputError("give either --robot or --urdf, not both")
     srdf = None if args.srdf is None else input_file(args.srdf, "--srdf")
