@@ -1,7 +1,8 @@
 """Time eosma's compiled signed distances: ns per pair, medians of repeats.
 
-1. Each pair kind alone: ``pair_distances`` over 100,000 random pairs (robot sphere or capsule
-   against each obstacle kind; about a fifth penetrate, as in check_distances_coal.py).
+1. Each pair kind alone: ``pair_distances`` over 4,096 random pairs (robot sphere or capsule
+   against each obstacle kind; about a fifth penetrate, as in check_distances_coal.py), few
+   enough to stay in cache (100,000 pairs, 21 MB, measured the memory more than the kernel).
 2. A whole robot: the built-in Panda's 13 capsules against cuRobo's ``collision_test`` and
    ``collision_primitives_3d`` worlds and its 28 self pairs, at 10,000 random joint vectors in
    one compiled call (FK of the bodies included), and with gradients one q per call.
@@ -27,19 +28,24 @@ DATA = Path(__file__).resolve().parents[1] / "tests" / "data" / "curobo"
 REPEATS = 7
 
 
-def _median_ns(fn, count: int) -> float:
+def _median_ns(fn, count: int, calls: int = 1) -> float:
+    """Median over REPEATS samples of ``calls`` calls, per item (``count`` items a call)."""
     fn()  # compile / warm
     times = []
     for _ in range(REPEATS):
         t0 = time.perf_counter_ns()
-        fn()
+        for _ in range(calls):
+            fn()
         times.append(time.perf_counter_ns() - t0)
-    return float(np.median(times)) / count
+    return float(np.median(times)) / (count * calls)
 
 
-def per_kind(n: int = 100_000) -> None:
+def per_kind(n: int = 4096) -> None:
     rng = np.random.default_rng(0)
-    print(f"pair_distances, {n} random pairs per kind, median of {REPEATS} (ns/pair):")
+    print(f"pair_distances, {n} random pairs per kind, 50 calls, median of {REPEATS} "
+          "(ns/pair: all / "
+          "apart / penetrating; the core of a sphere or capsule obstacle is a point or a "
+          "segment, so 'apart' there means the cores):")
     for capsule in (False, True):
         row = []
         for kind in range(5):
@@ -55,10 +61,19 @@ def per_kind(n: int = 100_000) -> None:
             ends = np.ascontiguousarray(np.hstack([c - axis, c + axis]))
             kinds = np.full(n, kind, dtype=np.int64)
             out = np.empty((n, 5))
-            row.append(_median_ns(lambda k=kinds, e=ends, p=pose, d=dims, o=out:
-                                  pair_distances(k, e, p, d, o), n))
-        print(f"  robot {'capsule' if capsule else 'sphere ':7s}: " + ", ".join(
-            f"{KIND_NAMES[k]} {v:.0f}" for k, v in enumerate(row)))
+            pair_distances(kinds, ends, pose, dims, out)
+            cells = []
+            for part in (np.ones(n, dtype=bool), out[:, 0] > 0, out[:, 0] <= 0):
+                m = int(part.sum())
+                if m == 0:
+                    cells.append("-")
+                    continue
+                args = (np.ascontiguousarray(kinds[part]), np.ascontiguousarray(ends[part]),
+                        np.ascontiguousarray(pose[part]), np.ascontiguousarray(dims[part]),
+                        np.empty((m, 5)))
+                cells.append(f"{_median_ns(lambda a=args: pair_distances(*a), m, 50):.0f}")
+            row.append(f"{KIND_NAMES[kind]} {'/'.join(cells)}")
+        print(f"  robot {'capsule' if capsule else 'sphere ':7s}: " + ", ".join(row))
 
 
 def whole_robot(m: int = 10_000) -> None:

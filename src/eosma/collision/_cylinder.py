@@ -210,7 +210,7 @@ def to_cylinder(a0, a1, a2, b0, b1, b2, R, h):
     return _depth(a0, a1, a2, b0, b1, b2, R, h)
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def core_distance(kind, a0, a1, a2, b0, b1, b2, s0, s1, s2):
     """Signed distance of the segment to the obstacle of ``kind`` and sizes ``s`` (its radius
     included for spheres and capsules), in the obstacle's frame: (d, nx, ny, nz, t)."""

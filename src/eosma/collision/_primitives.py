@@ -21,12 +21,12 @@ SPHERE, CAPSULE, BOX, CYLINDER, HALFSPACE = 0, 1, 2, 3, 4
 _TINY = 1e-24  # a squared length below this is a point
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _clamp01(x: float) -> float:
     return 0.0 if x < 0.0 else (1.0 if x > 1.0 else x)
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def segment_segment(a0, a1, a2, b0, b1, b2, c0, c1, c2, e0, e1, e2):
     """Closest parameters (s, t) of segments a→b and c→e (Ericson §5.1.9), then one pass of
     exact coordinate descent (each step the exact minimiser in one parameter)."""
@@ -58,7 +58,7 @@ def segment_segment(a0, a1, a2, b0, b1, b2, c0, c1, c2, e0, e1, e2):
     return s, t
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _unit_or(x, y, z, ox, oy, oz):
     n = math.sqrt(x * x + y * y + z * z)
     if n > 0.0:
@@ -66,7 +66,7 @@ def _unit_or(x, y, z, ox, oy, oz):
     return ox, oy, oz
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inner=True)
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def to_segment(a0, a1, a2, b0, b1, b2, h):
     """The segment a–b to the z-segment (0, 0, ±h) (h = 0: the origin)."""
     s, t = segment_segment(a0, a1, a2, b0, b1, b2, 0.0, 0.0, -h, 0.0, 0.0, h)
