@@ -111,17 +111,22 @@ def _piece(t, a0, a1, a2, d0, d1, d2, e0, e1, e2):
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def _box_root(a0, a1, a2, d0, d1, d2, e0, e1, e2):
     """The minimiser over [0, 1] of the convex piecewise-quadratic squared gap: Newton steps
-    (each the exact minimiser of the current piece) inside a bracket on its derivative, else
-    bisection; exact once a step lands in the piece it was taken from."""
-    qa, qb, _ = _piece(0.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+    (each the exact minimiser of the piece it was taken from) inside a bracket on the
+    derivative, else bisection; exact once a step lands in the piece it was taken from."""
+    qa, qb, prev = _piece(0.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
     if qb >= 0.0:
         return 0.0
-    qa, qb, _ = _piece(1.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
-    if 2.0 * qa + qb <= 0.0:
+    qa1, qb1, _ = _piece(1.0, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+    if 2.0 * qa1 + qb1 <= 0.0:
         return 1.0
-    lo, hi, t = 0.0, 1.0, 0.5
+    lo, hi = 0.0, 1.0
+    t = -qb / (2.0 * qa) if qa > 0.0 else 0.5  # the first piece's own minimiser
+    if not lo < t < hi:
+        t, prev = 0.5, -1
     for _ in range(64):
         qa, qb, code = _piece(t, a0, a1, a2, d0, d1, d2, e0, e1, e2)
+        if code == prev:  # t minimises the piece it lies in: the minimum
+            return t
         g = 2.0 * qa * t + qb
         if g == 0.0:
             return t
@@ -129,16 +134,13 @@ def _box_root(a0, a1, a2, d0, d1, d2, e0, e1, e2):
             lo = t
         else:
             hi = t
-        if qa > 0.0:
-            tn = -qb / (2.0 * qa)
-            if lo < tn < hi:  # a piece's minimiser at the bracket's end is a kink: bisect
-                if _piece(tn, a0, a1, a2, d0, d1, d2, e0, e1, e2)[2] == code:
-                    return tn
-                t = tn
-                continue
         if hi - lo <= 4e-16:
             return t
-        t = 0.5 * (lo + hi)
+        tn = -qb / (2.0 * qa) if qa > 0.0 else -1.0
+        if lo < tn < hi:  # a piece's minimiser at the bracket's end is a kink: bisect
+            t, prev = tn, code
+        else:
+            t, prev = 0.5 * (lo + hi), -1
     return t
 
 
