@@ -100,3 +100,31 @@ def test_scene_errors_in_python():
         Scene.from_yaml("/nonexistent/world.yml")
     with pytest.raises(SceneError, match="not a rotation"):
         Scene().add_box("b", (1, 1, 1), np.diag([1.0, 1.0, -1.0, 1.0]))
+
+
+def test_random_scene_mappings_get_a_scene_error_or_a_scene():
+    """Any mapping of kinds, names and fields: a Scene, or one SceneError line, never another
+    exception (a dict for a pose, strings for numbers, NaN, huge values…)."""
+    import random
+
+    rnd = random.Random(0)
+    values = [None, 1, -1, 0, 0.5, float("nan"), float("inf"), "x", [], [1], [1, 2, 3],
+              [1, 2, 3, 4, 5, 6, 7], [0, 0, 0, 1, 0, 0, 0], {"a": 1}, [[1, 2], [3, 4]], True,
+              [1e400, 0, 0], ["a", "b", "c"], [0] * 7]
+    keys = ["dims", "pose", "radius", "position", "base", "tip", "height", "normal", "point",
+            "color", "foo"]
+    kinds = ["cuboid", "sphere", "capsule", "cylinder", "halfspace", "mesh", "blah", 3]
+    built = 0
+    for _ in range(3000):
+        data = {}
+        for _ in range(rnd.randint(0, 3)):
+            entries = {rnd.choice(["a", "b", 1]): (
+                {rnd.choice(keys): rnd.choice(values) for _ in range(rnd.randint(0, 4))}
+                if rnd.random() < 0.9 else rnd.choice(values)) for _ in range(rnd.randint(0, 2))}
+            data[rnd.choice(kinds)] = entries if rnd.random() < 0.9 else rnd.choice(values)
+        try:
+            Scene.from_dict(data)
+            built += 1
+        except SceneError as exc:
+            assert "\n" not in str(exc)
+    assert built > 0

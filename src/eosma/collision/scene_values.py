@@ -37,7 +37,10 @@ def _positive(value: Any, what: str, *, zero: bool = False) -> float:
 
 def quaternion_pose(pose: Any, what: str) -> np.ndarray:
     """``[x, y, z, qw, qx, qy, qz]`` (cuRobo's order) or a 4×4 / 3×4 transform, as 3×4."""
-    arr = np.asarray(pose, dtype=float) if not isinstance(pose, str) else None
+    try:
+        arr = None if isinstance(pose, str) else np.asarray(pose, dtype=float)
+    except (TypeError, ValueError):
+        arr = None  # not numbers: _vector below says so
     if arr is not None and arr.shape in ((4, 4), (3, 4)):
         if not np.all(np.isfinite(arr)):
             raise SceneError(f"{what} contains NaN or inf")
