@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import eosma
-from eosma.collision import geometry_of, load_urdf, read_srdf_pairs
+from eosma.collision import distances, geometry_of, load_urdf, read_srdf_pairs
 from eosma.collision.mesh_fit import capsule_around, fit_capsule
 from eosma.collision.model import primitive_shape, rpy_matrix, transform
 from eosma.collision.place import body_frames, world_shapes
@@ -149,6 +149,12 @@ def test_capsule_fit_holds_every_vertex(seed):
     d = np.array([_seg_dist(v, fit.a, fit.b) for v in mesh.vertices])
     assert d.max() <= fit.radius * (1 + 1e-12)
     assert 0.0 <= fit.inflation <= fit.radius + np.linalg.norm(fit.b - fit.a)
+
+    def volume(a, b, r):
+        return np.pi * r * r * (np.linalg.norm(b - a) + 4 * r / 3)
+
+    pca = capsule_around(mesh.vertices, search=False)  # the principal axes only
+    assert volume(fit.a, fit.b, fit.radius) <= volume(*pca)
     # a mesh that is a capsule is fitted by (nearly) itself
     cap = trimesh.creation.capsule(height=0.3, radius=0.05, count=[32, 32])
     a, b, r = capsule_around(cap.vertices)
@@ -215,5 +221,6 @@ def test_the_builtin_iiwa_sits_on_the_urdf_links():
             L = robot.get_transform(f"lbr_iiwa_link_{k}", "lbr_iiwa_link_0")
             assert np.allclose(a[k], L[:3, :3] @ ea + L[:3, 3], atol=1e-9, rtol=0)
             assert np.allclose(b[k], L[:3, :3] @ eb + L[:3, 3], atol=1e-9, rtol=0)
-    assert geo.max_inflation == pytest.approx(0.1036)
+    assert geo.max_inflation == pytest.approx(0.0946)
     assert np.abs(np.diff(geo.body[geo.pairs], axis=1)).min() >= 2
+    assert distances(chain, np.zeros(7)).min_distance > 0  # self-free at q = 0

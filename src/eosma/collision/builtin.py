@@ -10,8 +10,9 @@ copies of the files in ``tests/data``.
 
 ``iiwa14``: one capsule per link around pybullet_data's ``kuka_iiwa/model.urdf`` collision
 meshes (the URDF of ``tests/data/lbr_iiwa.urdf``), fitted by ``benchmarks/derive_iiwa_capsules.py``
-(every vertex inside; their inflation, the largest distance from a capsule's surface to its
-mesh, is 0.036–0.104 m). Adjacent links skipped; no other pair touches at q = 0.
+(every vertex inside, the least volume over 403 axes; their inflation, the largest distance
+from a capsule's surface to its mesh, is 0.032–0.095 m). Adjacent links skipped, and links 5
+and 7, whose capsules touch at q = 0.
 """
 
 from __future__ import annotations
@@ -65,15 +66,16 @@ _PANDA_OFF = {
 
 # link → capsules (end, end, radius, inflation) in the link's URDF frame (lbr_iiwa_link_i)
 _IIWA = (
-    ((-0.004972, -0.004542, 0.043998), (-0.047508, 0.030686, 0.054356), 0.146255, 0.1036),
-    ((-0.000425, -0.001793, 0.052989), (0.001763, -0.053118, 0.202715), 0.102192, 0.0762),
-    ((-0.001346, -0.001836, 0.060428), (0.000533, 0.133288, 0.010123), 0.105869, 0.0799),
-    ((0.000366, -0.001962, 0.049228), (-0.000391, 0.052553, 0.216726), 0.085748, 0.059),
-    ((-0.000225, 0.137305, 0.003526), (7.6e-05, -0.00515, 0.053411), 0.085832, 0.0585),
-    ((0.000506, -0.003639, 0.03361), (-0.000976, 0.070988, 0.188306), 0.079276, 0.0815),
-    ((0.001114, 0.052295, -0.024779), (7.6e-05, -0.012648, -0.000578), 0.081937, 0.0538),
-    ((-0.002895, -0.000265, 0.021527), (0.000279, -7.4e-05, 0.021519), 0.056233, 0.0364),
+    ((-0.014158, 0.000403, 0.051122), (-0.023662, 0.000232, 0.068197), 0.143818, 0.0946),
+    ((0.00034, -0.003748, 0.042562), (0.00093, -0.048334, 0.203628), 0.098925, 0.0713),
+    ((0.0024, 0.158642, 0.020062), (-0.00243, -6.6e-05, 0.045593), 0.099525, 0.0666),
+    ((-0.003295, 0.003508, 0.040494), (0.003377, 0.044368, 0.217609), 0.083437, 0.056),
+    ((0.003214, 0.17344, 0.011325), (-0.002114, -0.001644, 0.039489), 0.080638, 0.0711),
+    ((-0.001346, -0.001713, 0.026395), (0.000622, 0.068273, 0.192219), 0.075106, 0.0783),
+    ((-0.000404, 0.031777, -0.005728), (0.000851, -0.028934, -0.004437), 0.075825, 0.0316),
+    ((0.000598, -0.000627, 0.002877), (0.000451, -0.000527, 0.006424), 0.053036, 0.0402),
 )
+_IIWA_OFF = {("lbr_iiwa_link_5", "lbr_iiwa_link_7")}  # in contact at q = 0 (MoveIt's "Default")
 # each URDF link frame in iiwa14()'s body of the same index (measured by the script: z offsets
 # and half turns about z)
 _IIWA_LINK = ((0.0, 0.0), (0.1575, 0.0), (0.0, np.pi), (0.2045, 0.0), (0.0, 0.0),
@@ -86,7 +88,7 @@ def iiwa_geometry() -> RobotGeometry:
     for k, ((a, b, r, inflation), (z, turn)) in enumerate(zip(_IIWA, _IIWA_LINK, strict=True)):
         T = transform((0.0, 0.0, z), (0.0, 0.0, turn))
         shapes.append(Shape(f"lbr_iiwa_link_{k}", k, _point(T, a), _point(T, b), r, inflation))
-    return build_geometry(shapes, 7)
+    return build_geometry(shapes, 7, disabled=_IIWA_OFF)
 
 
 def _panda_link_frames() -> dict[str, tuple[int, np.ndarray]]:

@@ -24,15 +24,41 @@ class CapsuleFit(NamedTuple):
     inflation: float
 
 
-def capsule_around(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """Ends and radius of a capsule that holds every point of ``vertices`` (V, 3)."""
+def _directions(m: int = 400) -> np.ndarray:
+    """m directions spread over a half-sphere (a Fibonacci lattice; a capsule's axis has no
+    sign)."""
+    k = np.arange(m) + 0.5
+    z = k / m
+    r = np.sqrt(1.0 - z * z)
+    theta = np.pi * (1 + 5 ** 0.5) * k
+    return np.stack([r * np.cos(theta), r * np.sin(theta), z], axis=1)
+
+
+def capsule_around(vertices: np.ndarray, search: bool = True
+                   ) -> tuple[np.ndarray, np.ndarray, float]:
+    """Ends and radius of a capsule that holds every point of ``vertices`` (V, 3): along the
+    principal axes, and with ``search`` along 400 more directions, the one of least volume."""
     V = np.asarray(vertices, dtype=float).reshape(-1, 3)
     if V.shape[0] == 0 or not np.all(np.isfinite(V)):
         raise ValueError("a mesh to fit needs one or more finite vertices")
     centre = V.mean(axis=0)
+    axes = np.linalg.svd(V - centre, full_matrices=False)[2] if V.shape[0] > 1 else np.eye(3)
+    if search:
+        axes = np.concatenate([axes, _directions()])
+    best = None
+    for axis in axes:
+        a, b, r = _along(V, centre, axis / np.linalg.norm(axis))
+        volume = np.pi * r * r * (np.linalg.norm(b - a) + 4.0 * r / 3.0)
+        if best is None or volume < best[0]:
+            best = (volume, a, b, r)
+    assert best is not None
+    return best[1], best[2], best[3]
+
+
+def _along(V: np.ndarray, centre: np.ndarray, axis: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The capsule with this axis through ``centre`` that holds V, its ends pulled in."""
     X = V - centre
-    axis = np.linalg.svd(X, full_matrices=False)[2][0] if V.shape[0] > 1 else np.array(
-        [0.0, 0.0, 1.0])
     s = X @ axis
     radial = np.linalg.norm(X - np.outer(s, axis), axis=1)
     r = float(radial.max())
