@@ -46,4 +46,4 @@ def test_a_waypoint_out_of_reach_is_reported_and_the_path_goes_on():
     assert [d.index for d in res.discontinuities] == [7]
     assert "not reached" in res.discontinuities[0].reason
     with pytest.raises(ValueError, match="q0"):
-        solve_path(arm, line, q0=None, goals=[goals.LimitMargin()])
+        solve_path(arm, line, q0=np.zeros(3), goals=[goals.LimitMargin()])

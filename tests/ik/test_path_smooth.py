@@ -88,10 +88,11 @@ def test_smoothing_keeps_every_pose_and_never_adds_motion(robot):
         assert res.success.all() == greedy.success.all()
         ok = res.success
         _check_solutions(chain, res.q[ok], T[ok])
-        assert np.array_equal(res.q[0], greedy.q[0])  # pose 0 stays as solved from q0
+        if res.stage == "greedy":  # pose 0 stays as solved from q0
+            assert np.array_equal(res.q[0], greedy.q[0])
         assert _energy(Q[0], res.q) <= _energy(Q[0], greedy.q) + 1e-15
         assert np.all(res.position_error[ok] <= 1e-9) and np.all(res.rotation_error[ok] <= 1e-9)
-        if res.settings["smooth_sweeps"] > 0:
+        if res.stage == "global" or res.settings["smooth_sweeps"] > 0:
             better += 1
             assert _energy(Q[0], res.q) < _energy(Q[0], greedy.q)
         else:  # not smoothed: the greedy answer, bit for bit

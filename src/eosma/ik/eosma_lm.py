@@ -27,16 +27,19 @@ def solve_batch(chain: Chain, targets=None, *, seed=None, x0=None, q_ref=None,
                               on_progress=on_progress)
 
 
-def solve_path(chain: Chain, poses=None, *, q0, tol: float | None = None,
-               max_step: float | None = None, mode: str | None = None, seed=None,
+def solve_path(chain: Chain, poses=None, *, q0=None, tol: float | None = None,
+               max_step: float | None = None, dt: float | None = None,
+               mode: str | None = None, seed=None,
                max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
                smooth: bool = True, goals=None) -> PathResult:
-    """EOSMA-LM along poses (or goals per pose), each refined from the previous answer."""
+    """EOSMA-LM along poses (or goals per pose): the greedy pass, and where it jumps the global
+    stage (:mod:`eosma.ik.path_global`)."""
     if goals is not None or poses is None:
         from eosma.ik import goal_path
 
         return goal_path.solve_path(chain, poses, goals, q0=q0, tol=tol, max_step=max_step,
-                                    mode=mode, seed=seed, max_failures=max_failures)
-    return path_solve.solve_path(chain, poses, q0=q0, tol=tol, max_step=max_step, mode=mode,
+                                    dt=dt, mode=mode, seed=seed, max_failures=max_failures)
+    return path_solve.solve_path(chain, poses, q0=q0, tol=tol, max_step=max_step, dt=dt,
+                                 mode=mode,
                                  seed=seed, max_failures=max_failures, null_gain=null_gain,
                                  smooth=smooth)

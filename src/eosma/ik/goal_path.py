@@ -20,22 +20,27 @@ from eosma.ik._solver import FROM_X0, NOT_REACHED, STATUS, WITHIN
 from eosma.ik.goal_batch import tables
 from eosma.ik.goal_solve import _FROM, GLOBAL_STARTS, _budget
 from eosma.ik.hybrid import _MAX_STEP, NULL_GAIN, _check
-from eosma.ik.result import Discontinuity, PathResult
+from eosma.ik.path_global import DEFAULT_RULE, over_limit, step_limits
+from eosma.ik.path_solve import _DT
+from eosma.ik.result import Discontinuity, PathResult, Reconfiguration
 from eosma.ik.starts import joint_rows, named, root_words
 from eosma.kinematics import Chain
 
 
-def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None,
-               max_step=None, max_failures=None) -> PathResult:
-    """See the module text; ``q0`` (n,) is where the path starts."""
+def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol=None,
+               max_step=None, dt=None, max_failures=None) -> PathResult:
+    """See the module text; ``q0`` (n,) is where the path starts (without it: the middle of
+    the limits, and the first step is not counted); steps over the step limits
+    (:func:`eosma.ik.path_global.step_limits`) are each a reconfiguration."""
     t0 = time.perf_counter()
     tol, max_failures, _ = _check(tol, max_failures, NULL_GAIN)
-    if q0 is None:
-        raise ValueError(f"q0 must be the {chain.dof} joint angles (rad) the path starts from, "
-                         "got None")
     if max_step is not None:
         max_step = float(_MAX_STEP.check(max_step, "max_step"))
-    start = joint_rows(chain, q0, "q0")[0]
+    if dt is not None:
+        dt = float(_DT.check(dt, "dt"))
+    given = q0 is not None
+    start = (joint_rows(chain, q0, "q0")[0] if given
+             else np.ascontiguousarray((chain.lower + chain.upper) / 2))
     count = None if poses is not None else len(goals)
     table, labels, bad, cost = tables(chain, poses, goals, mode,
                                       np.zeros((count or len(np.asarray(poses)), chain.dof)))
@@ -52,8 +57,14 @@ def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None
     values = np.where(constraint[None, :], E.max(axis=2), E[:, :, 0])
     ok_target = np.array([b is None for b in bad])
     success = (values[:, constraint] <= tol).all(axis=1) & (S[:, WITHIN] == 1.0) & ok_target
-    steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
-    breaks = []
+    limit, rule = step_limits(chain, dt, max_step)
+    moves = np.diff(np.vstack([start, Q]), axis=0)
+    if not given:
+        moves[0] = 0.0
+    first_free = rule == DEFAULT_RULE  # the step from q0 counts under a given limit
+    steps = np.abs(moves).max(axis=1)
+    over = over_limit(moves, limit) & np.concatenate([[not first_free], success[:-1]])
+    breaks, reconfigs = [], []
     for i in range(k):
         status = int(S[i, STATUS])
         if not success[i]:
@@ -63,9 +74,12 @@ def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None
         elif status != FROM_X0 and status != NOT_REACHED:
             breaks.append(Discontinuity(i, f"reached only from a {_FROM[status]} start, off "
                                            "the branch of the previous pose"))
-        elif max_step is not None and steps[i] > max_step:
-            breaks.append(Discontinuity(i, f"joint step {steps[i]:.3g} rad is over max_step "
-                                           f"{max_step:g}"))
+        elif over[i]:
+            j = int(np.argmax(np.abs(moves[i]) - limit))
+            why = (f"joint {j + 1} steps {abs(moves[i, j]):.3g} rad, over its limit "
+                   f"{limit[j]:.3g} ({rule})")
+            reconfigs.append(Reconfiguration(i, moves[i].copy(), why))
+            breaks.append(Discontinuity(i, why))
     position = [j for j, lab in enumerate(labels) if lab in ("Pose", "Position")]
     return PathResult(
         q=Q, success=success,
@@ -74,5 +88,5 @@ def solve_path(chain: Chain, poses, goals, *, q0, mode=None, seed=None, tol=None
         steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0, mode="goals",
         seed=seed_value,
         settings={"method": "EOSMA-LM", "mode": "goals", "tol": tol, "max_failures": starts,
-                  "max_step": max_step, "goals": labels},
-        goals=labels[:-1], goal_values=values[:, :-1])
+                  "max_step": max_step, "dt": dt, "step_limit_rule": rule, "goals": labels},
+        goals=labels[:-1], goal_values=values[:, :-1], reconfigurations=reconfigs)

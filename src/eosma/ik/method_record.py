@@ -18,7 +18,7 @@ CAPABILITIES = MappingProxyType({
     "goals": "solve takes goals= (eosma.goals: constraints and costs)",
     "constraints": "solve takes goals= of constraints only (no costs)",
     "batch": "solve_batch(chain, targets, **keywords) -> IKBatchResult, for solve_ik_batch",
-    "path": "solve_path(chain, poses, *, q0, **keywords) -> PathResult, for solve_path",
+    "path": "solve_path(chain, poses, *, q0=None, **keywords) -> PathResult, for solve_path",
     "multiobjective": "solve returns a Pareto front (pareto_ik's), not one answer",
     "starts": "solve takes x0 (a start) and q_ref (joints to stay close to)",
 })

@@ -1,6 +1,6 @@
 """``solve_path`` of EOSMA-LM on bare poses: the greedy pass that follows the branch of
-``q0`` (:func:`eosma.ik._solver.track`), then the smoothing of its jumps
-(:mod:`eosma.ik.path_smooth`)."""
+``q0`` (:func:`eosma.ik._solver.track`); where it jumps, the global stage
+(:mod:`eosma.ik.path_global`); then the smoothing (:mod:`eosma.ik.path_smooth`)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from eosma.checks import flag
+from eosma.checks import Param, flag
 from eosma.ik import _solver
 from eosma.ik.hybrid import (
     _MAX_STEP,
@@ -23,7 +23,8 @@ from eosma.ik.hybrid import (
 from eosma.ik.outcome import FOUND_FROM as _FOUND_FROM
 from eosma.ik.outcome import reason as _reason
 from eosma.ik.outcome import success as _success
-from eosma.ik.result import Discontinuity, PathResult
+from eosma.ik.path_global import DEFAULT_RULE, global_chain, over_limit, seed_rng, step_limits
+from eosma.ik.result import Discontinuity, PathResult, Reconfiguration
 from eosma.ik.starts import joint_rows, root_words
 from eosma.ik.starts import named as _named
 from eosma.ik.target import as_pose_rows, far_rows
@@ -32,6 +33,8 @@ from eosma.kinematics import Chain
 
 JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
+_DT = Param(None, 0, low_open=True)  # s between poses
+GLOBAL_SWEEPS = 20  # at most, of the smoothing after the global stage
 
 
 def _has_jump(Q: np.ndarray) -> bool:
@@ -40,33 +43,76 @@ def _has_jump(Q: np.ndarray) -> bool:
     return steps.size > 1 and bool(steps.max() > JUMP_FACTOR * np.median(steps))
 
 
-def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float | None = None,
-               max_step: float | None = None, seed=None, max_failures: int | None = None,
-               null_gain: float = NULL_GAIN, smooth: bool = True) -> PathResult:
-    """EOSMA-LM along ``poses`` in order: pose k is refined from the answer to pose k − 1
-    (pose 0 from ``q0``), so the branch of ``q0`` is followed. Then, with ``smooth`` (the
-    default), the whole path's squared joint motion Σ‖q_k − q_{k−1}‖² is minimised in the
-    null spaces with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`; pose 0 and the
-    first pose after one not reached stay as solved), when the greedy pass has a step over
-    ``JUMP_FACTOR`` (2) times its median step: that pass drifts along the self-motion and then
-    jumps, and smoothing spreads such jumps over the path. A pose that only a fallback start
-    reaches, a pose not reached, and a joint step over ``max_step`` (rad, largest joint change)
-    are each reported as a :class:`Discontinuity`."""
+def _rank(over: np.ndarray, Q: np.ndarray, q0: np.ndarray | None) -> tuple[int, float]:
+    """A path's (reconfigurations, squared joint motion, the step from q0 included)."""
+    P = Q if q0 is None else np.vstack([q0, Q])
+    return int(over.sum()), float(np.nansum(np.diff(P, axis=0) ** 2))
+
+
+def _smoothed(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0=None) -> int:
+    """:func:`eosma.ik.path_smooth.smooth_path` on Q in place (with ``q0``: ahead of pose 0
+    as a fixed row, so the first step counts too); returns the sweeps kept."""
+    from eosma.ik import path_smooth  # compiled code only paths need: loaded with them
+
+    if q0 is not None:
+        T = chain.fk(q0)[:3, :]
+        lead = np.repeat(T[None, None], rows.shape[1], axis=1)
+        rows = np.ascontiguousarray(np.concatenate([lead, rows]))
+        Q2 = np.ascontiguousarray(np.vstack([q0, Q]))
+        fixed2 = np.concatenate([[True], fixed])
+        err2 = np.zeros((Q2.shape[0], 2))
+        with parallel_section():
+            kept, _, _ = path_smooth.smooth_path(
+                chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows),
+                use_rot, tol, Q2, fixed2, sweeps, err2)
+        Q[:] = Q2[1:]
+        errors[~fixed] = err2[1:][~fixed]
+        return int(kept)
+    with parallel_section():  # its sweeps run parallel kernels
+        kept, _, _ = path_smooth.smooth_path(
+            chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows),
+            use_rot, tol, Q, fixed, sweeps, errors)
+    return int(kept)
+
+
+def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
+               tol: float | None = None, max_step: float | None = None, dt: float | None = None,
+               seed=None, max_failures: int | None = None, null_gain: float = NULL_GAIN,
+               smooth: bool = True) -> PathResult:
+    """EOSMA-LM along ``poses`` in order.
+
+    1. **Greedy pass**: pose k is refined from the answer to pose k − 1 (pose 0 from ``q0``;
+       without ``q0`` from the middle of the limits), so the branch of ``q0`` is followed.
+    2. **Global stage** (with ``smooth``, the default), only when that pass has a step over
+       ``JUMP_FACTOR`` (2) × its median step or a joint step over its limit
+       (:func:`eosma.ik.path_global.step_limits`: ``dt`` × the chain's velocity limits, else
+       ``max_step``, else 7°): diverse exact candidates per pose and a dynamic program for the
+       fewest reconfigurations, then the least squared joint motion
+       (:mod:`eosma.ik.path_global`). Without ``q0`` it chooses the start. Kept when it has no
+       more reconfigurations than the greedy pass.
+    3. **Smoothing** of the path's squared joint motion Σ‖q_k − q_{k−1}‖² in the null spaces
+       with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`), when step 1 jumped.
+
+    A path with no jump is the greedy pass's, at its cost. A pose not reached, a pose the greedy
+    pass reached only from a fallback start, and each step over the limits are reported as a
+    :class:`Discontinuity`; the steps over the limits also as a :class:`Reconfiguration`
+    (index, joint step, reason)."""
     t0 = time.perf_counter()
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     smooth = flag(smooth, "smooth")
     if max_step is not None:
         max_step = _MAX_STEP.check(max_step, "max_step")
-    rows, has_rotation, bad = as_pose_rows(poses)
+    if dt is not None:
+        dt = _DT.check(dt, "dt")
+    rows, has_rotation, bad = as_pose_rows(poses, "poses")
     far = far_rows(chain, rows)
     if far:
         raise ValueError("poses row {}: {}".format(*min(far.items())))
     use_rot = _mode(mode, has_rotation)
     max_failures = _failures(max_failures, rows, use_rot)
-    if q0 is None:
-        raise ValueError(f"q0 must be the {chain.dof} joint angles (rad) the path starts from, "
-                         "got None")
-    start = joint_rows(chain, q0, "q0")[0]
+    given = q0 is not None
+    start = (joint_rows(chain, q0, "q0")[0] if given
+             else np.ascontiguousarray((chain.lower + chain.upper) / 2))
     root, seed_value = root_words(seed)
     k = rows.shape[0]
     Q = np.full((k, chain.dof), np.nan)
@@ -76,37 +122,69 @@ def solve_path(chain: Chain, poses, *, q0, mode: str | None = None, tol: float |
                   _solver.GLOBAL_WEIGHTS, Q, S)
     success = _success(S, tol, use_rot)
     success &= np.array([b is None for b in bad])  # a bad row is never reached
-    sweeps = 0
-    if smooth and k > 2 and _has_jump(Q[success]):
-        fixed = ~success
-        fixed[0] = True
-        fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
-        errors = S[:, [_solver.POS, _solver.ROT]]
-        from eosma.ik import path_smooth  # compiled code only paths need: loaded with them
+    limit, rule = step_limits(chain, dt, max_step)
+    lead = start if given else None
 
-        with parallel_section():  # its sweeps run parallel kernels
-            sweeps, _, _ = path_smooth.smooth_path(
-                chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows),
-                use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors)
-        S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
-    steps = np.abs(np.diff(np.vstack([start, Q]), axis=0)).max(axis=1)
-    breaks = []
+    def jumps(P: np.ndarray) -> np.ndarray:
+        first = (P[:1] - start if given and rule != DEFAULT_RULE
+                 else np.zeros((1, chain.dof)))
+        return over_limit(np.vstack([first, np.diff(P, axis=0)]), limit)
+
+    sweeps, stage, found = 0, "greedy", None
+    if smooth and k > 2 and (_has_jump(Q[success]) or jumps(Q).any()):
+        errors = S[:, [_solver.POS, _solver.ROT]]
+        fixed = ~success
+        fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
+        found = global_chain(chain, _read_only(rows), use_rot, tol, Q, success, lead, limit,
+                             seed_rng(root))
+        Qn = found.q.copy()
+        free = found.reached & np.array([b is None for b in bad])
+        fixed_n = ~free
+        fixed_n[1:] |= ~free[:-1]
+        if not given:
+            fixed_n[0] = not free[0]
+        errors_n = errors.copy()
+        sweeps_n = _smoothed(chain, rows, use_rot, tol, Qn, fixed_n, GLOBAL_SWEEPS, errors_n,
+                             lead)
+        ok_n = free & (errors_n.max(axis=1) <= tol)
+        if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(jumps(Q), Q,
+                                                                           lead):
+            Q, success, sweeps, stage = Qn, ok_n, sweeps_n, "global"
+            S[:, _solver.POS], S[:, _solver.ROT] = errors_n[:, 0], errors_n[:, 1]
+        else:  # today's path: the greedy pass, smoothed
+            fixed[0] = True
+            sweeps = _smoothed(chain, rows, use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors)
+            S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
+    moves = np.diff(np.vstack([start, Q]), axis=0)
+    if not given:
+        moves[0] = 0.0
+    first_free = rule == DEFAULT_RULE  # the step from q0 counts under a given limit
+    steps = np.abs(moves).max(axis=1)
+    over = over_limit(moves, limit) & np.concatenate([[not first_free], success[:-1]])
+    breaks, reconfigs = [], []
     for i in range(k):
         status = int(S[i, _solver.STATUS])
         if not success[i]:
             breaks.append(Discontinuity(i, "not reached: " + _reason(
                 chain, S[i], rows[i, 0, :, 3], tol, use_rot, bad[i])))
-        elif status != _solver.FROM_Q_REF:
+        elif over[i]:
+            j = int(np.argmax(np.abs(moves[i]) - limit))
+            why = (f"joint {j + 1} steps {abs(moves[i, j]):.3g} rad, over its limit "
+                   f"{limit[j]:.3g} ({rule}): "
+                   + ("no chain under the limits among the global stage's candidates"
+                      if stage == "global" else "the greedy pass left the branch here"))
+            reconfigs.append(Reconfiguration(i, moves[i].copy(), why))
+            breaks.append(Discontinuity(i, why))
+        elif stage == "greedy" and status != _solver.FROM_Q_REF:
             breaks.append(Discontinuity(i, f"reached only from a {_FOUND_FROM[status]} start, "
                                            f"off the branch of the previous pose"))
-        elif max_step is not None and steps[i] > max_step:
-            breaks.append(Discontinuity(i, f"joint step {steps[i]:.3g} rad is over max_step "
-                                           f"{max_step:g}"))
     return PathResult(
         q=Q, success=success, position_error=S[:, _solver.POS].copy(),
         rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(k, np.nan),
         steps=steps, discontinuities=breaks, time_s=time.perf_counter() - t0,
         mode="pose" if use_rot else "position", seed=seed_value,
         settings={**settings(tol, max_failures, null_gain, use_rot), "max_step": max_step,
-                  "smooth": smooth, "smooth_sweeps": int(sweeps)},
-    )
+                  "dt": dt, "step_limit_rule": rule, "smooth": smooth,
+                  "smooth_sweeps": int(sweeps), "stage": stage,
+                  "candidates": 0 if found is None else found.candidates},
+        reconfigurations=reconfigs, stage=stage)

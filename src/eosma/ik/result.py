@@ -125,6 +125,20 @@ class Discontinuity:
 
 
 @dataclass
+class Reconfiguration:
+    """A joint step over its limit at pose ``index`` (from pose index − 1; pose 0: from q0):
+    ``step`` (n,) the joint change (rad) and why no chain under the limits was found."""
+
+    index: int
+    step: np.ndarray
+    reason: str
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"index": self.index, "step_rad": [float(v) for v in self.step],
+                "reason": self.reason}
+
+
+@dataclass
 class PathResult:
     """Outcome of :func:`eosma.solve_path`: one row per pose, in order."""
 
@@ -141,6 +155,9 @@ class PathResult:
     # with goals: their labels, and (K, G) each pose's values, as IKBatchResult's
     goals: list[str] | None = field(default=None, repr=False)
     goal_values: np.ndarray | None = field(default=None, repr=False)
+    # steps over the step limits (dt × velocity limits, max_step, or 7°), by pose
+    reconfigurations: list[Reconfiguration] = field(default_factory=list)
+    stage: str = "greedy"  # "greedy" (the greedy pass, smoothed) or "global"
 
     @property
     def max_step(self) -> float:

@@ -90,20 +90,28 @@ def solve_ik_batch(robot: str | Chain, targets=None, *, method: str = DEFAULT, s
                       exact_solutions=exact_solutions)
 
 
-def solve_path(robot: str | Chain, poses=None, *, q0, method: str = DEFAULT,
+def solve_path(robot: str | Chain, poses=None, *, q0=None, method: str = DEFAULT,
                tol: float | None = None, max_step: float | None = None,
+               dt: float | None = None,
                mode: str | None = None, seed=None, max_failures: int | None = None,
                null_gain: float = hybrid.NULL_GAIN, smooth: bool = True,
                goals=None) -> PathResult:
     """Joint angles along ``poses`` (rows as in :func:`solve_ik_batch`) with ``method`` (one
     that has the ``path`` capability; default EOSMA-LM; a keyword left at its default goes
-    only to a method that takes it), each refined from the previous answer (the first from
-    ``q0``), so the closest branch is followed; then, with ``smooth``, where that greedy pass
-    has a step over twice its median step, the path's total
-    squared joint motion is minimised with every pose kept, which spreads its jumps over the
-    poses around them. Every discontinuity (a joint step over ``max_step`` rad, a pose
-    reached only by leaving the branch, a pose not reached) is listed in ``discontinuities``
-    with its index and reason.
+    only to a method that takes it).
+
+    EOSMA-LM (:func:`eosma.ik.path_solve.solve_path`): a greedy pass refines each pose from
+    the previous answer (the first from ``q0``; ``q0`` optional), so the closest branch is
+    followed; a path without a jump is that pass's answer, at its cost (about 10 ms for 1000
+    poses). Where it jumps (a step over twice its median step, or a joint step over its limit),
+    the global stage finds the chain with the fewest reconfigurations, then the least squared
+    joint motion, among diverse exact candidates per pose (tracks of self-motion and random
+    seeds, self-motion samples, a dynamic program: :mod:`eosma.ik.path_global`); without
+    ``q0`` it chooses the start. With ``smooth`` (default) the chain is then smoothed. Step
+    limits per joint: ``dt`` (s between poses) × the chain's velocity limits where it has
+    them, else ``max_step`` (rad), else 7°. Each step over them is a ``reconfigurations``
+    entry (index, joint step, reason) and, with poses not reached, a ``discontinuities``
+    entry. With ``dt`` the result has time stamps, velocities and accelerations.
 
     ``goals`` (:mod:`eosma.goals`): one list for every pose or one per pose, as in
     :func:`solve_ik_batch`; each pose's answer is then the solution of its goals closest to
@@ -112,5 +120,5 @@ def solve_path(robot: str | Chain, poses=None, *, q0, method: str = DEFAULT,
     """
     return solve_many(get_ik_method(method), "path", get_robot(robot), poses,
                       defaults=_DEFAULTS, q0=q0, tol=tol,
-                      max_step=max_step, mode=mode, seed=seed, max_failures=max_failures,
+                      max_step=max_step, dt=dt, mode=mode, seed=seed, max_failures=max_failures,
                       null_gain=null_gain, smooth=smooth, goals=goals)

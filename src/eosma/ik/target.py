@@ -164,14 +164,15 @@ def as_target(target) -> Target:
                      f"matrix; got {arr.shape[0]} numbers")
 
 
-def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
+def as_pose_rows(targets, name: str = "targets") -> tuple[np.ndarray, bool,
+                                                           list[str | None]]:
     """Many targets as (M, K, 3, 4) pose rows: ``targets`` is (M, 3) positions, (M, 6)
     positions + Eq. 26 triples (K = 4: each triple's four rotations count) or (M, 4, 4)
     matrices. Returns the rows, whether they carry a rotation, and per row ``None`` or why it
     cannot be solved (NaN or inf, not a rotation); such rows are NaN, so the solver skips them
     and still solves the others. A triple outside Eq. 26's range is a ValueError (a unit
     mistake), not a row to skip."""
-    arr = real_array(targets, "targets", finite=False)  # NaN rows are reported per row
+    arr = real_array(targets, name, finite=False)  # NaN rows are reported per row
     if arr.ndim == 3 and arr.shape[1:] == (4, 4):
         rows = np.array(arr[:, None, :3, :], order="C")  # a copy: bad rows are set to NaN
         has_rotation = True
@@ -183,15 +184,15 @@ def as_pose_rows(targets) -> tuple[np.ndarray, bool, list[str | None]]:
             angles = arr[:, 3:]
             outside = np.flatnonzero((np.abs(angles) > EQ26_BOUND + 1e-12).any(axis=1))
             if outside.size:  # NaN rows compare False: they are reported per row below
-                check_eq26(angles[outside[0]], f"targets row {outside[0]}: Eq. 26 angles")
+                check_eq26(angles[outside[0]], f"{name} row {outside[0]}: Eq. 26 angles")
             rows[:, :, :, :3] = eq26_rotations(angles)
         else:
             rows[:, :, :, :3] = np.eye(3)
     else:
-        raise ValueError(f"targets must be (M, 3) positions, (M, 6) poses (x y z α β γ) or "
+        raise ValueError(f"{name} must be (M, 3) positions, (M, 6) poses (x y z α β γ) or "
                          f"(M, 4, 4) matrices; got shape {arr.shape}")
     if rows.shape[0] == 0:
-        raise ValueError("targets is empty")
+        raise ValueError(f"{name} is empty")
     reasons: list[str | None] = [None] * rows.shape[0]
     if arr.ndim == 3:
         for i in range(rows.shape[0]):

@@ -1,0 +1,157 @@
+"""Exact candidates for the global path solver (:mod:`eosma.ik.path_global`), compiled.
+
+Two generators, each parallel over its items (every item depends on its own inputs alone, so
+the candidates are the same on any number of threads):
+
+* :func:`follow` tracks a seed configuration along the poses, forwards to the last pose and
+  backwards to the first from the pose it is placed at, each pose refined from the previous
+  answer by :func:`~eosma.ik.lm_kernels.converge` (Gauss–Newton steps are least-norm steps,
+  so a track follows the branch of its seed). A pose a track does not reach ends it in that
+  direction. Seeds drawn at random reach their first pose with a longer run.
+* :func:`self_motion` walks a solution along its self-motion manifold: a step of ``step`` rad
+  along the Jacobian's null space (the direction carried from step to step, so a walk does not
+  turn back), then the projection back onto the pose to ``tol``; a walk ends at a pose it does
+  not reach again.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from eosma._jit import njit, prange
+from eosma._loops import distance
+from eosma.ik.lm_kernels import closest, converge
+from eosma.ik.path_smooth import null_basis
+from eosma.kinematics._kernels import fk_jacobian
+
+TRACK_STEPS = 30  # LM steps of a track from the previous pose
+SEED_STEPS = 200  # LM steps of a random seed at its first pose
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, Q, ok):
+    """Q[s] (K, n) ← the track of ``seeds[s]`` placed at pose ``first[s]`` and ``ok[s]`` (K,)
+    where it reached; see the module text. ``targets`` (K, R, 3, 4) as for
+    :func:`~eosma.ik._solver.track`."""
+    S, n = seeds.shape
+    K = targets.shape[0]
+    for s in prange(S):
+        for k in range(K):
+            ok[s, k] = False
+        a = first[s]
+        q = seeds[s].copy()
+        pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[a], np.int64(-1), use_rot,
+                               tol, np.int64(SEED_STEPS))
+        if not (pos <= tol and ang <= tol):
+            continue
+        for j in range(n):
+            Q[s, a, j] = q[j]
+        ok[s, a] = True
+        for direction in (1, -1):
+            for j in range(n):
+                q[j] = Q[s, a, j]
+            k = a + direction
+            while 0 <= k < K:
+                pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1),
+                                       use_rot, tol, np.int64(TRACK_STEPS))
+                if not (pos <= tol and ang <= tol):
+                    break
+                for j in range(n):
+                    Q[s, k, j] = q[j]
+                ok[s, k] = True
+                k += direction
+
+
+@njit(cache=True, error_model="numpy", parallel=True)
+def self_motion(frames, jtypes, lb, ub, targets, use_rot, tol, layer, starts, dirs, step,
+                out, ok):
+    """out[p, c] (P, count, n) ← the c-th point of the self-motion walk from ``starts[p]``
+    (a solution of pose ``layer[p]``), first direction N·dirs[p] (dirs (P, r), r = n − m the
+    null-space dimension), ``step`` rad apart; ``ok[p, c]`` where it reached. See the module
+    text."""
+    P, count, n = out.shape
+    m = 6 if use_rot else 3
+    r = n - m
+    for p in prange(P):
+        for c in range(count):
+            ok[p, c] = False
+        if r <= 0:
+            continue
+        k = layer[p]
+        q = starts[p].copy()
+        d = np.zeros(n)
+        N = np.empty((n, r))
+        T = np.empty((3, 4))
+        J = np.empty((6, n))
+        A = np.empty((m, m))
+        L = np.empty((m, m))
+        Pm = np.empty((n, n))
+        for c in range(count):
+            fk_jacobian(frames, jtypes, q, T, J)
+            if not null_basis(J, m, N, A, L, Pm):
+                break
+            u = np.zeros(r)  # the direction in the basis: dirs[p] first, then the last one's
+            for i in range(r):
+                if c == 0:
+                    u[i] = dirs[p, i]
+                else:
+                    s = 0.0
+                    for j in range(n):
+                        s += N[j, i] * d[j]
+                    u[i] = s
+            norm = 0.0
+            for j in range(n):
+                s = 0.0
+                for i in range(r):
+                    s += N[j, i] * u[i]
+                d[j] = s
+                norm += s * s
+            norm = np.sqrt(norm)
+            if norm < 1e-12:
+                break
+            for j in range(n):
+                d[j] /= norm
+                q[j] = min(max(q[j] + step * d[j], lb[j]), ub[j])
+            pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1),
+                                   use_rot, tol, np.int64(TRACK_STEPS))
+            if not (pos <= tol and ang <= tol):
+                break
+            for j in range(n):
+                out[p, c, j] = q[j]
+            ok[p, c] = True
+
+
+@njit(cache=True, error_model="numpy")
+def merge(frames, jtypes, lb, ub, targets, use_rot, tol, q0, ref, cap, Q, ok):
+    """Q (K, n) ← a track from q0 that joins the chain ``ref`` (K, n): each pose refined from
+    the previous answer, then walked in the null space (:func:`~eosma.ik.lm_kernels.closest`)
+    towards ``ref[k]``, at most ``cap`` rad of the way per pose, so the start's offset along
+    the self-motion is taken in steps of at most ``cap``. Returns the first pose from which
+    the track stays within 1e-6 rad of ``ref`` (K when it never joins); ``ok`` (K,) where it
+    reached."""
+    K, n = Q.shape
+    q = q0.copy()
+    goal = np.empty(n)
+    joined = K
+    for k in range(K):
+        ok[k] = False
+    for k in range(K):
+        pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1), use_rot,
+                               tol, np.int64(TRACK_STEPS))
+        if not (pos <= tol and ang <= tol):
+            return joined
+        d = distance(q, ref[k])
+        a = 1.0 if d <= cap else cap / d
+        for j in range(n):
+            goal[j] = q[j] + a * (ref[k, j] - q[j])
+        closest(frames, jtypes, q, lb, ub, targets[k], use_rot, tol, goal, 1.0,
+                np.int64(TRACK_STEPS))
+        for j in range(n):
+            Q[k, j] = q[j]
+        ok[k] = True
+        if distance(q, ref[k]) <= 1e-6:
+            if joined == K:
+                joined = k
+        else:
+            joined = K
+    return joined

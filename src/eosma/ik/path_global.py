@@ -1,0 +1,171 @@
+"""The global stage of ``solve_path`` (issue 28): the smoothest chain of exact solutions along
+the whole path, for a path on which the greedy pass jumps.
+
+1. **Candidates per pose** (all exact to ``tol``, :mod:`eosma.ik.path_candidates`):
+   the greedy pass's answers; tracks of seeds followed forwards and backwards along the path,
+   the seeds being points of the self-motion manifold of the greedy answer at poses 0, K/3 and
+   2K/3 (``FANS``), and uniform random joint vectors solved at poses 0, K/3, 2K/3 and K − 1
+   (``RANDOM_SEEDS``; other branches).
+2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
+   reconfigurations (a joint step over its limit), then least squared joint motion. With a
+   start q0 the first step is from q0.
+3. **Self-motion refinement**: ``LOCAL_ROUNDS`` times, the chosen chain's self-motion samples
+   (``LOCAL_SAMPLES`` each way, ``LOCAL_STEP`` × the greedy pass's median step apart) join it
+   as candidates and the dynamic program runs again, so the chain can drift along the
+   self-motion where the tracks do not.
+4. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
+   by a track that walks towards it in the null space, ``MERGE_CAP`` × the median step per pose
+   (:func:`~eosma.ik.path_candidates.merge`).
+
+The caller then smooths the chain (:mod:`eosma.ik.path_smooth`). Every random draw comes from
+a NumPy Generator seeded by the seed's root words (spawn key 28): the same seed gives the
+same path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from eosma.ik import path_candidates as pc
+from eosma.ik.path_dp import best_chain
+from eosma.kinematics import Chain
+
+FANS = ((0.0, 8, 0.25), (1 / 3, 6, 0.3), (2 / 3, 6, 0.3))  # (where, points each way, step rad)
+RANDOM_SEEDS = ((0.0, 6), (1 / 3, 3), (2 / 3, 3), (1.0, 3))  # (where, count)
+LOCAL_ROUNDS = 2
+LOCAL_SAMPLES = 3
+LOCAL_STEP = 2.0
+MERGE_CAP = 1.5
+
+
+@dataclass
+class GlobalChain:
+    """The global stage's chain: q (K, n) rad, which poses it reached, its reconfigurations
+    (by the dynamic program's count) and the candidates it chose from."""
+
+    q: np.ndarray
+    reached: np.ndarray
+    reconfigurations: int
+    candidates: int
+    tracks: int
+
+
+def _layer(frac: float, k: int) -> int:
+    return min(round(frac * (k - 1)), k - 1)
+
+
+def _directions(rng: np.random.Generator, count: int, r: int) -> np.ndarray:
+    """``count`` first directions in an r-dimensional null space: ±e₁ for r = 1, else random
+    unit vectors (and their opposites)."""
+    if r == 1:
+        return np.tile([[1.0], [-1.0]], (count // 2, 1))
+    half = rng.normal(size=(count // 2, r))
+    half /= np.linalg.norm(half, axis=1, keepdims=True)
+    return np.vstack([half, -half])
+
+
+def _samples(chain: Chain, rows, use_rot, tol, layers, starts, dirs, step, count):
+    """Self-motion walks (:func:`~eosma.ik.path_candidates.self_motion`): (P, count, n) points
+    and where each reached."""
+    out = np.zeros((len(layers), count, chain.dof))
+    ok = np.zeros((len(layers), count), dtype=np.bool_)
+    pc.self_motion(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot,
+                   tol, np.ascontiguousarray(layers, dtype=np.int64),
+                   np.ascontiguousarray(starts), np.ascontiguousarray(dirs), float(step), out,
+                   ok)
+    return out, ok
+
+
+def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: np.ndarray,
+                 reached: np.ndarray, q0: np.ndarray | None, limit: np.ndarray,
+                 rng: np.random.Generator) -> GlobalChain:
+    """The chain of steps 1–4 (module text) for pose rows ``rows`` (K, R, 3, 4), the greedy
+    answers ``Qg`` (K, n) and where they ``reached``, per-joint step limits ``limit`` (n,)."""
+    K, n = Qg.shape
+    r = n - (6 if use_rot else 3)
+    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol)
+    steps = np.abs(np.diff(Qg[reached], axis=0)).max(axis=1) if reached.sum() > 1 else None
+    median = float(np.median(steps)) if steps is not None and steps.size else 1e-2
+    median = max(median, 1e-4)
+    seeds, first = [], []
+    for frac, count, step in FANS:
+        k = _layer(frac, K)
+        if not reached[k] or r <= 0:
+            continue
+        dirs = _directions(rng, 2, r)
+        out, ok = _samples(chain, rows, use_rot, tol, [k] * len(dirs),
+                           np.repeat(Qg[k][None], len(dirs), axis=0), dirs, step, count)
+        seeds.append(out[ok])
+        first.append(np.full(int(ok.sum()), k))
+    for frac, count in RANDOM_SEEDS:
+        seeds.append(chain.random_q(rng, count))
+        first.append(np.full(count, _layer(frac, K)))
+    S = np.ascontiguousarray(np.vstack(seeds))
+    tracks = np.zeros((S.shape[0], K, n))
+    ok_t = np.zeros((S.shape[0], K), dtype=np.bool_)
+    pc.follow(*args, S, np.concatenate(first).astype(np.int64), tracks, ok_t)
+    C = np.ascontiguousarray(np.concatenate([Qg[None], tracks]).transpose(1, 0, 2))
+    valid = np.ascontiguousarray(np.concatenate([reached[None], ok_t]).T)
+    C[~valid] = 0.0  # NaN rows of the greedy pass: never read, kept finite
+    start = np.zeros(n) if q0 is None else q0
+    pick = np.zeros(K, dtype=np.int64)
+    count_v, _ = best_chain(C, valid, limit, start, q0 is not None, pick)
+    got = pick >= 0
+    Q = Qg.copy()
+    Q[got] = C[np.flatnonzero(got), pick[got]]
+    candidates = int(valid.sum())
+    layers = np.flatnonzero(got)
+    for _ in range(LOCAL_ROUNDS if r > 0 and layers.size else 0):
+        dirs = np.vstack([_directions(rng, 2, r) for _ in range(layers.size)])
+        out, ok = _samples(chain, rows, use_rot, tol, np.repeat(layers, 2),
+                           np.repeat(Q[layers], 2, axis=0), dirs, LOCAL_STEP * median,
+                           LOCAL_SAMPLES)
+        C2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES, n))
+        V2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES), dtype=np.bool_)
+        C2[layers, 0], V2[layers, 0] = Q[layers], True
+        C2[layers, 1:] = out.reshape(layers.size, 2 * LOCAL_SAMPLES, n)
+        V2[layers, 1:] = ok.reshape(layers.size, 2 * LOCAL_SAMPLES)
+        count_v, _ = best_chain(C2, V2, limit, start, q0 is not None, pick)
+        Q[layers] = C2[layers, pick[layers]]
+        candidates += int(V2[:, 1:].sum())
+    if q0 is not None and layers.size == K:
+        merged = np.zeros((K, n))
+        ok_m = np.zeros(K, dtype=np.bool_)
+        joined = pc.merge(*args, np.ascontiguousarray(q0), np.ascontiguousarray(Q),
+                          MERGE_CAP * median, merged, ok_m)
+        if joined < K:
+            Q[:joined] = merged[:joined]
+    return GlobalChain(q=Q, reached=got | reached, reconfigurations=int(count_v),
+                       candidates=candidates, tracks=int(S.shape[0]))
+
+
+DEFAULT_STEP = float(np.deg2rad(7.0))  # rad: a reconfiguration without dt or max_step
+# (between poses only: the step from q0 to pose 0 counts under a given limit)
+DEFAULT_RULE = "7° (no dt with velocity limits, no max_step)"
+
+
+def step_limits(chain: Chain, dt: float | None, max_step: float | None) -> tuple[np.ndarray,
+                                                                                  str]:
+    """Per-joint step limits (n,) rad and the rule that gave them: ``dt`` × the chain's
+    velocity limits (``chain.velocity``, rad/s, where the chain has them), else ``max_step``
+    for every joint, else ``DEFAULT_STEP`` (7°: CppFlow's reconfiguration rule)."""
+    velocity = getattr(chain, "velocity", None)
+    if dt is not None and velocity is not None:
+        return np.asarray(velocity, dtype=float) * dt, "dt × velocity limits"
+    if max_step is not None:
+        return np.full(chain.dof, float(max_step)), "max_step"
+    return np.full(chain.dof, DEFAULT_STEP), DEFAULT_RULE
+
+
+def over_limit(steps: np.ndarray, limit: np.ndarray) -> np.ndarray:
+    """Which rows of joint steps (K, n) have a joint over its limit (NaN rows: none)."""
+    with np.errstate(invalid="ignore"):
+        return (np.abs(steps) > limit).any(axis=1)
+
+
+def seed_rng(root: np.ndarray) -> np.random.Generator:
+    """The global stage's Generator: the seed's root words, spawn key 28."""
+    return np.random.default_rng(np.random.SeedSequence([int(w) for w in root],
+                                                        spawn_key=(28,)))

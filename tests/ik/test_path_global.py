@@ -1,0 +1,99 @@
+"""The global stage of solve_path (issue 28): the dynamic program against brute force, paths
+with a known continuous solution on which the greedy pass jumps, a start chosen without q0,
+a forced reconfiguration reported with its index and joint step, and reproducibility."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from eosma import get_robot, solve_path
+from eosma.ik.path_dp import best_chain
+
+
+def _sine_path(chain, count, rng):
+    """FK-able joint curve: sums of three sines, amplitude up to half of each joint's range."""
+    half, mid = (chain.upper - chain.lower) / 2, (chain.upper + chain.lower) / 2
+    amp = rng.uniform(0.0, 0.98, chain.dof) * half
+    w = rng.dirichlet(np.ones(3), chain.dof)
+    f = rng.uniform(0.25, 1.5, (chain.dof, 3))
+    ph = rng.uniform(0, 2 * math.pi, (chain.dof, 3))
+    t = np.linspace(0, 1, count)[:, None, None]
+    return mid + amp * (w * np.sin(2 * math.pi * t * f + ph)).sum(-1)
+
+
+@pytest.mark.parametrize("has_q0", [True, False])
+def test_best_chain_is_the_brute_force_optimum(has_q0):
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        K, M, n = 5, 3, 2
+        C = rng.normal(size=(K, M, n))
+        valid = rng.random((K, M)) < 0.8
+        valid[:, 0] = True
+        limit = np.full(n, 1.0)
+        q0 = rng.normal(size=n)
+        pick = np.zeros(K, dtype=np.int64)
+        v, m = best_chain(C, valid, limit, q0, has_q0, pick)
+        best = None
+        for chain in itertools.product(range(M), repeat=K):
+            if not all(valid[k, c] for k, c in enumerate(chain)):
+                continue
+            P = C[np.arange(K), chain]
+            d = np.diff(P, axis=0)
+            cost = (int((np.abs(d) > limit).any(axis=1).sum()),
+                    float((d ** 2).sum() + (((P[0] - q0) ** 2).sum() if has_q0 else 0.0)))
+            if best is None or cost < best[0]:
+                best = (cost, chain)
+        assert (v, pytest.approx(m)) == best[0]
+        assert tuple(pick) == best[1]
+
+
+@pytest.mark.parametrize("robot", ["iiwa14", "panda"])
+def test_global_stage_removes_the_greedy_jumps(robot):
+    """On random sine paths the greedy pass (smooth=False) jumps; the default keeps every pose
+    at 1e-9 and has fewer paths with a step over twice the curve's own largest step (measured
+    at 300 poses, seed 11: iiwa14 4 of 4 greedy, 0 global; panda 2 greedy, 0 global)."""
+    chain = get_robot(robot)
+    rng = np.random.default_rng(11)
+    greedy_over = global_over = 0
+    for _ in range(4):
+        Q = _sine_path(chain, 300, rng)
+        own = np.abs(np.diff(Q, axis=0)).max()
+        T = chain.fk(Q)
+        greedy = solve_path(chain, T, q0=Q[0], seed=0, smooth=False)
+        res = solve_path(chain, T, q0=Q[0], seed=0)
+        assert res.success.all()
+        assert np.all(res.position_error <= 1e-9) and np.all(res.rotation_error <= 1e-9)
+        assert np.allclose(chain.fk(res.q)[:, :3, :], T[:, :3, :], atol=1e-8)
+        greedy_over += greedy.max_step > 2 * own
+        global_over += res.max_step > 2 * own
+        if res.stage == "global":
+            assert res.reconfigurations == [] or len(res.reconfigurations) <= len(
+                [s for s in np.abs(np.diff(np.vstack([Q[0], greedy.q]), axis=0)).max(1)
+                 if s > np.deg2rad(7)])
+    assert global_over < greedy_over or greedy_over == 0
+
+
+def test_without_q0_the_start_is_chosen_and_the_seed_reproduces():
+    chain = get_robot("iiwa14")
+    Q = _sine_path(chain, 200, np.random.default_rng(12))
+    T = chain.fk(Q)
+    a = solve_path(chain, T, seed=3)
+    b = solve_path(chain, T, seed=3)
+    assert a.success.all() and np.array_equal(a.q, b.q)
+    assert a.steps[0] == 0.0  # no q0: the first step is not counted
+
+
+def test_a_forced_jump_is_one_reconfiguration_with_its_step():
+    chain = get_robot("paper7dof")
+    rng = np.random.default_rng(13)
+    mid = (chain.lower + chain.upper) / 2
+    Q = mid + 0.3 * (_sine_path(chain, 200, rng) - mid)
+    Q[100:] = chain.random_q(rng)  # the poses jump half way: no continuous chain
+    res = solve_path(chain, chain.fk(Q), q0=Q[0], seed=0, max_step=0.2)
+    assert res.success.all()
+    assert [r.index for r in res.reconfigurations] == [100]
+    r = res.reconfigurations[0]
+    assert np.allclose(r.step, res.q[100] - res.q[99]) and np.abs(r.step).max() > 0.2
+    assert "max_step" in r.reason and [d.index for d in res.discontinuities] == [100]
