@@ -25,7 +25,9 @@ def read_csv(path):
 
 
 def q_of(row, dof):
-    return np.array([float(row[f"q{j + 1}"]) for j in range(dof)])
+    """A row's joints: ``qJ`` (solve's CSV) or ``qJ_rad`` / ``qJ_deg`` (path.csv)."""
+    key = next((k for k in ("q1", "q1_rad", "q1_deg") if k in row), "q1")
+    return np.array([float(row[key.replace("1", str(j + 1), 1)]) for j in range(dof)])
 
 
 @pytest.fixture(scope="module")
@@ -223,13 +225,13 @@ def test_path_straight_line(capsys, tmp_path, panda):
     start, end = line_ends(panda)
     out = tmp_path / "path-out"
     code, stdout, err = run(capsys, "path", "--robot", "panda", "--start", *start, "--end",
-                            *end, "--steps", 50, "--out", out, "--seed", 1)
+                            *end, "--steps", 50, "--out", out, "--seed", 1, "--plot")
     assert code == 0 and "50 of 50" in stdout and "0 discontinuities" in stdout
     assert "Eq. 26 angles name up to four rotations" in err
     rows = read_csv(out / "path.csv")
     assert len(rows) == 50
-    assert list(rows[0])[:5] == ["index", "success", "position_error_m", "rotation_error_rad",
-                                 "step_rad"]
+    assert list(rows[0])[:6] == ["index", "success", "position_error_m", "rotation_error_rad",
+                                 "step_rad", "q1_rad"]
     assert all(r["success"] == "true" for r in rows)
     assert max(float(r["step_rad"]) for r in rows[1:]) < 0.1
     assert_reaches(panda, np.array([q_of(r, 7) for r in rows]),
@@ -243,7 +245,7 @@ def test_path_json_svg_deg_and_max_step(capsys, tmp_path, panda):
     out = tmp_path / "p"
     code, stdout, _ = run(capsys, "path", "--robot", "panda", "--start", *deg(start), "--end",
                           *deg(end), "--angle-unit", "deg", "--steps", 20, "--max-step", 0.01,
-                          "--out", out, "--format", "svg", "--seed", 2, "--json")
+                          "--out", out, "--format", "svg", "--seed", 2, "--json", "--plot")
     data = json.loads(stdout)
     assert code == 1 and data["poses"] == 20 and data["solved"] == 20  # steps over 0.01°
     assert data["continuous"] is False and data["discontinuities"]
@@ -334,3 +336,42 @@ def test_path_of_triples_from_q0_keeps_q0s_rotation(capsys, tmp_path, panda):
     assert code == 0 and "the one --q0 is nearest to" in err
     q = np.array([q_of(r, 7) for r in read_csv(out / "path.csv")])
     assert_reaches(panda, q, ready_line(panda, start, end, 10))
+
+
+def test_path_json_needs_no_matplotlib_and_dt_writes_timing(capsys, tmp_path, panda,
+                                                            monkeypatch):
+    """--json writes path.csv without a figure and without matplotlib (--plot is the opt-in);
+    every angle column is in --angle-unit, with its unit in its name; --dt adds t, q̇, q̈."""
+    import eosma.cli.motion
+
+    def no_matplotlib(name, what):
+        raise AssertionError(f"{name} asked for by {what}")
+
+    monkeypatch.setattr(eosma.cli.motion, "require", no_matplotlib)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # an import of it fails
+    start, end = line_ends(panda)
+    deg = lambda v: [*v[:3], *np.rad2deg(v[3:])]  # noqa: E731
+    out = tmp_path / "p"
+    code, stdout, _ = run(capsys, "path", "--robot", "panda", "--start", *deg(start), "--end",
+                          *deg(end), "--angle-unit", "deg", "--steps", 30, "--dt", 0.01,
+                          "--out", out, "--seed", 4, "--json")
+    data = json.loads(stdout)
+    assert code == 0 and data["figure"] is None and not (out / "path.png").exists()
+    rows = read_csv(out / "path.csv")
+    assert "step_rad" not in rows[0] and "step_deg" in rows[0] and "qdd7_deg_per_s2" in rows[0]
+    q = np.array([q_of(r, 7) for r in rows])
+    t = np.array([float(r["t_s"]) for r in rows])
+    qd = np.array([[float(r[f"qd{j + 1}_deg_per_s"]) for j in range(7)] for r in rows])
+    np.testing.assert_allclose(t, 0.01 * np.arange(30))
+    np.testing.assert_allclose(qd[1:-1], (q[2:] - q[:-2]) / 0.02, rtol=1e-9, atol=1e-9)
+    steps = np.array([float(r["step_deg"]) for r in rows])
+    np.testing.assert_allclose(steps[1:], np.abs(np.diff(q, axis=0)).max(1), atol=1e-9)
+
+
+def test_path_steps_are_capped_with_the_figure(capsys, tmp_path):
+    code, _, err = run(capsys, "path", "--robot", "panda", "--start", 0.3, 0, 0.5, 0, 0, 0,
+                       "--end", 0.3, 0.1, 0.5, 0, 0, 0, "--steps", 10_000_000,
+                       "--out", tmp_path / "o")
+    assert code != 0 and "1000000" in err
+    with pytest.raises(ValueError, match="128 MB"):
+        straight_line(np.eye(4), np.eye(4), 10**7)

@@ -112,7 +112,7 @@ def test_errors_come_before_any_output_and_name_cli_options(capsys, tmp_path):
 
 @pytest.mark.parametrize("argv", [
     ["path", "--robot", "panda", "--start", 0.4, 0.1, 0.5, 0, 0, 0.5,
-     "--end", 0.4, 0.2, 0.5, 0, 0, 0.5],
+     "--end", 0.4, 0.2, 0.5, 0, 0, 0.5, "--plot"],
     ["simulate"],
 ])
 def test_a_figure_without_matplotlib_says_which_extra(capsys, monkeypatch, tmp_path, argv):

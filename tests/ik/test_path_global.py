@@ -97,3 +97,19 @@ def test_a_forced_jump_is_one_reconfiguration_with_its_step():
     r = res.reconfigurations[0]
     assert np.allclose(r.step, res.q[100] - res.q[99]) and np.abs(r.step).max() > 0.2
     assert "max_step" in r.reason and [d.index for d in res.discontinuities] == [100]
+
+
+def test_dt_gives_time_stamps_velocities_and_accelerations():
+    """Central differences inside, second-order one-sided ones at the ends: exact on a
+    quadratic in time, checked on a solved path's own q."""
+    chain = get_robot("panda")
+    Q = _sine_path(chain, 60, np.random.default_rng(14))
+    res = solve_path(chain, chain.fk(Q), q0=Q[0], seed=0, dt=0.02)
+    assert res.t is not None and res.qd is not None and res.qdd is not None
+    np.testing.assert_allclose(res.t, 0.02 * np.arange(60))
+    np.testing.assert_allclose(res.qd[1:-1], (res.q[2:] - res.q[:-2]) / 0.04)
+    np.testing.assert_allclose(res.qd[0], (-3 * res.q[0] + 4 * res.q[1] - res.q[2]) / 0.04)
+    np.testing.assert_allclose(res.qdd[1:-1], (res.qd[2:] - res.qd[:-2]) / 0.04)
+    assert solve_path(chain, chain.fk(Q), q0=Q[0], seed=0).t is None
+    with pytest.raises(ValueError, match="dt"):
+        solve_path(chain, chain.fk(Q), q0=Q[0], dt=-1.0)

@@ -29,7 +29,7 @@ from eosma.extras import require
 from eosma.trajectory import DURATION, STEPS
 
 PATH_STEPS = 200  # poses of a straight-line path by default
-MAX_PATH_STEPS = 10**7  # as eosma.ik.straight_line
+MAX_PATH_STEPS = 10**6  # as eosma.ik.straight_line (128 MB of pose matrices)
 MAX_SIM_STEPS = int(STEPS.high)  # samples of a simulated motion
 SIM_DURATION = (DURATION.low, DURATION.high)  # s: a motion's time
 ERROR_FLOOR = 1e-17  # exact zeros drawn here on the log-scale error panel
@@ -183,10 +183,32 @@ def _plot_path(res, path: Path, angle_unit: str) -> None:
     save_figure(fig, path)
 
 
+def _path_csv(csv_file: Path, res, unit: str) -> None:
+    """path.csv: every angle in ``unit`` (joints, steps, velocities per s, accelerations per
+    s²), errors in m and rad, each column's unit in its name."""
+    n = res.q.shape[1]
+    u = "deg" if unit == "deg" else "rad"
+    header = ["index"] + (["t_s"] if res.t is not None else []) + [
+        "success", "position_error_m", "rotation_error_rad", f"step_{u}"] + [
+        f"q{j + 1}_{u}" for j in range(n)]
+    columns = [from_rad(res.q, unit)]
+    if res.qd is not None:
+        header += [f"qd{j + 1}_{u}_per_s" for j in range(n)]
+        header += [f"qdd{j + 1}_{u}_per_s2" for j in range(n)]
+        columns += [from_rad(res.qd, unit), from_rad(res.qdd, unit)]
+    data = np.hstack(columns).tolist()
+    steps = from_rad(res.steps, unit).tolist()
+    write_csv(csv_file, header, (
+        [i, *([float(res.t[i])] if res.t is not None else []), csv_bool(res.success[i]),
+         float(res.position_error[i]), float(res.rotation_error[i]), steps[i], *data[i]]
+        for i in range(len(data))))
+
+
 def cmd_path(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik, solve_path
 
-    require("matplotlib", "path (its figure)")
+    if args.plot:
+        require("matplotlib", "path --plot (its figure)")
     out = check_out_dir(args.out, "--out")
     chain = chain_of(args)
     q0 = _path_q0(args, chain)
@@ -202,23 +224,20 @@ def cmd_path(args: argparse.Namespace) -> int:
         q0, seed = first.q, first.seed
         if not first.success:
             note(f"pose 0 not reached ({first.reason}); the path starts from the best found")
-    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed,
-                     smooth=args.smooth)
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, dt=args.dt, mode=args.mode,
+                     seed=seed, smooth=args.smooth)
     unit = args.angle_unit
     out.mkdir(parents=True, exist_ok=True)
-    csv_file, figure = out / "path.csv", out / f"path.{args.format}"
-    q = from_rad(res.q, unit).tolist()
-    write_csv(csv_file, ["index", "success", "position_error_m", "rotation_error_rad",
-                          "step_rad"] + [f"q{j + 1}" for j in range(chain.dof)],
-               ([i, csv_bool(res.success[i]), float(res.position_error[i]),
-                 float(res.rotation_error[i]), float(res.steps[i]), *q[i]]
-                for i in range(len(q))))
-    _plot_path(res, figure, unit)
+    csv_file = out / "path.csv"
+    figure = out / f"path.{args.format}" if args.plot else None
+    _path_csv(csv_file, res, unit)
+    if figure is not None:
+        _plot_path(res, figure, unit)
     solved = int(res.success.sum())
     ok = res.continuous
     if args.json:
         print(json_text({
-            "robot": chain.name, "poses": len(q), "solved": solved, "continuous": ok,
+            "robot": chain.name, "poses": len(res.q), "solved": solved, "continuous": ok,
             "max_step_rad": res.max_step, "mode": res.mode, "seed": res.seed,
             "time_s": res.time_s, "angle_unit": unit,
             "smoothing_sweeps": res.settings["smooth_sweeps"],
@@ -226,10 +245,12 @@ def cmd_path(args: argparse.Namespace) -> int:
             "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
             "discontinuities": [{"index": d.index, "reason": d.reason}
                                 for d in res.discontinuities],
-            "csv": str(csv_file), "figure": str(figure)}))
+            "stage": res.stage, "dt": args.dt,
+            "reconfigurations": [r.as_dict() for r in res.reconfigurations],
+            "csv": str(csv_file), "figure": None if figure is None else str(figure)}))
         return 0 if ok else 1
     step_unit = "°" if unit == "deg" else " rad"
-    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(q)} poses solved, "
+    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(res.q)} poses solved, "
           f"{len(res.discontinuities)} discontinuities ({chain.name}, {res.mode} mode, seed "
           f"{res.seed})")
     if first is not None:
@@ -245,5 +266,5 @@ def cmd_path(args: argparse.Namespace) -> int:
         print(f"  … and {len(res.discontinuities) - LISTED} more (all in --json)")
     print(f"wall {res.time_s * 1e3:.1f} ms" + ("" if first is None else
                                               f" (+ {first.time_s * 1e3:.1f} ms for q0)"))
-    print(f"wrote {csv_file} and {figure}")
+    print(f"wrote {csv_file}" + ("" if figure is None else f" and {figure}"))
     return 0 if ok else 1

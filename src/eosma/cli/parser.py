@@ -261,9 +261,10 @@ def add_path_parser(sub) -> None:
         "path", help="follow a Cartesian path: joint angles pose by pose, on one branch",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Joint angles along a straight line (--start → --end, --steps poses) or "
-                    "the rows of\n--poses-file, each pose refined from the previous answer. "
-                    "Writes OUT/path.csv and\nOUT/path.png (or .svg); exit 1 if a pose is not "
-                    "reached or the path jumps branch.",
+                    "the rows of\n--poses-file, each pose refined from the previous answer (where "
+                    "that jumps, the\nglobal stage finds the smoothest chain). Writes "
+                    "OUT/path.csv (with --plot also\nOUT/path.png or .svg); exit 1 if a pose is "
+                    "not reached or the path jumps branch.",
         epilog="example:\n"
                "  eosma path --robot panda --start 0.307 0 0.59 0 0 45 "
                "--end 0.307 0.2 0.49 0 0 45 \\\n"
@@ -297,9 +298,16 @@ def add_path_parser(sub) -> None:
                         "(default rad)")
     p.add_argument("--out", default="path-out", type=file_name,
                    help="output folder (default ./path-out)")
-    p.add_argument("--format", choices=("png", "svg"), default="png", help="figure format")
+    p.add_argument("--dt", type=real(0, low_open=True), metavar="SECONDS",
+                   help="time between poses: time stamps, joint velocities and accelerations "
+                        "in path.csv")
+    p.add_argument("--plot", action="store_true",
+                   help="also draw OUT/path.png (needs matplotlib)")
+    p.add_argument("--format", choices=("png", "svg"), default="png",
+                   help="figure format (with --plot)")
     p.add_argument("--json", action="store_true",
-                   help="print JSON: poses, solved, continuous, max_step_rad, discontinuities")
+                   help="print JSON: poses, solved, continuous, max_step_rad, discontinuities, "
+                        "reconfigurations")
     p.set_defaults(func=cmd_path)
 
 

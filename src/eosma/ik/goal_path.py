@@ -89,4 +89,4 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
         seed=seed_value,
         settings={"method": "EOSMA-LM", "mode": "goals", "tol": tol, "max_failures": starts,
                   "max_step": max_step, "dt": dt, "step_limit_rule": rule, "goals": labels},
-        goals=labels[:-1], goal_values=values[:, :-1], reconfigurations=reconfigs)
+        goals=labels[:-1], goal_values=values[:, :-1], reconfigurations=reconfigs).timed(dt)

@@ -7,6 +7,8 @@ import numpy as np
 
 from eosma.ik.target import as_target
 
+MAX_STEPS = 10**6  # poses of a straight line
+
 
 def straight_line(start, end, steps: int) -> np.ndarray:
     """``steps`` poses (steps, 4, 4) from ``start`` to ``end`` (each a 4×4 matrix or 6 numbers:
@@ -14,8 +16,9 @@ def straight_line(start, end, steps: int) -> np.ndarray:
     from scipy.spatial.transform import Rotation, Slerp
 
     if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or not 2 <= steps \
-            <= 10**7:
-        raise ValueError(f"steps must be an integer in [2, 10000000], got {steps!r}")
+            <= MAX_STEPS:
+        raise ValueError(f"steps must be an integer in [2, {MAX_STEPS}] (a million poses are "
+                         f"128 MB of matrices and about 10 s of solve_path), got {steps!r}")
     a, b = as_target(start), as_target(end)
     if a.rotation is None or b.rotation is None:  # not has_orientation
         raise ValueError("a straight-line path needs two full poses (4×4 matrices or 6 numbers)")

@@ -187,4 +187,4 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
                   "dt": dt, "step_limit_rule": rule, "smooth": smooth,
                   "smooth_sweeps": int(sweeps), "stage": stage,
                   "candidates": 0 if found is None else found.candidates},
-        reconfigurations=reconfigs, stage=stage)
+        reconfigurations=reconfigs, stage=stage).timed(dt)

@@ -158,6 +158,32 @@ class PathResult:
     # steps over the step limits (dt × velocity limits, max_step, or 7°), by pose
     reconfigurations: list[Reconfiguration] = field(default_factory=list)
     stage: str = "greedy"  # "greedy" (the greedy pass, smoothed) or "global"
+    # with dt: time stamps (K,) s, joint velocities and accelerations (K, n) rad/s, rad/s²
+    t: np.ndarray | None = field(default=None, repr=False)
+    qd: np.ndarray | None = field(default=None, repr=False)
+    qdd: np.ndarray | None = field(default=None, repr=False)
+
+    def timed(self, dt: float | None) -> PathResult:
+        """Set ``t``, ``qd``, ``qdd`` for poses ``dt`` s apart (None: leave them None).
+        Finite differences of q: second-order central ones inside, second-order one-sided
+        ones at both ends (:func:`numpy.gradient`, ``edge_order=2``; first-order for fewer
+        than 3 poses), q̈ the same differences of q̇. A pose not reached (NaN) makes its
+        neighbours' values NaN."""
+        if dt is None:
+            return self
+        k = self.q.shape[0]
+        self.t = np.arange(k) * float(dt)
+        if k < 2:
+            self.qd = self.qdd = np.zeros_like(self.q)
+            return self
+        step = float(dt)
+        if k >= 3:
+            self.qd = np.gradient(self.q, step, axis=0, edge_order=2)
+            self.qdd = np.gradient(self.qd, step, axis=0, edge_order=2)
+        else:
+            self.qd = np.gradient(self.q, step, axis=0, edge_order=1)
+            self.qdd = np.gradient(self.qd, step, axis=0, edge_order=1)
+        return self
 
     @property
     def max_step(self) -> float:
