@@ -29,13 +29,17 @@ SEED_STEPS = 200  # LM steps of a random seed at its first pose
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, Q, ok):
+def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, Q, ok):
     """Q[s] (K, n) ← the track of ``seeds[s]`` placed at pose ``first[s]`` and ``ok[s]`` (K,)
-    where it reached; see the module text. ``targets`` (K, R, 3, 4) as for
+    where it reached; see the module text. With ``pull[s]`` > 0 each answer then walks in
+    the null space (:func:`~eosma.ik.lm_kernels.closest`) away from the joint limits, by at
+    most ``pull[s]`` rad a pose: towards q + pull·d, d_j = −u_j³, u_j = the joint's place in
+    its range from −1 (lower) to 1 (upper). ``targets`` (K, R, 3, 4) as for
     :func:`~eosma.ik._solver.track`."""
     S, n = seeds.shape
     K = targets.shape[0]
     for s in prange(S):
+        goal = np.empty(n)
         for k in range(K):
             ok[s, k] = False
         a = first[s]
@@ -56,6 +60,12 @@ def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, Q, ok):
                                        use_rot, tol, np.int64(TRACK_STEPS))
                 if not (pos <= tol and ang <= tol):
                     break
+                if pull[s] > 0.0:
+                    for j in range(n):
+                        u = (2.0 * q[j] - lb[j] - ub[j]) / (ub[j] - lb[j])
+                        goal[j] = q[j] - pull[s] * u * u * u
+                    closest(frames, jtypes, q, lb, ub, targets[k], use_rot, tol, goal, 1.0,
+                            np.int64(TRACK_STEPS))
                 for j in range(n):
                     Q[s, k, j] = q[j]
                 ok[s, k] = True

@@ -2,17 +2,19 @@
 the whole path, for a path on which the greedy pass jumps.
 
 1. **Candidates per pose** (all exact to ``tol``, :mod:`eosma.ik.path_candidates`):
-   the greedy pass's answers; tracks of seeds followed forwards and backwards along the path,
-   the seeds being points of the self-motion manifold of the greedy answer at poses 0, K/3 and
-   2K/3 (``FANS``), and uniform random joint vectors solved at poses 0, K/3, 2K/3 and K − 1
-   (``RANDOM_SEEDS``; other branches).
+   the greedy pass's answers; tracks followed forwards and backwards along the path from
+   the greedy answers at poses 0, K/2 and K − 1 pulled away from the joint limits in the null
+   space (``PULLS`` × the greedy pass's median step a pose, ``PULL_AT``); tracks of points of
+   the self-motion manifold of the greedy answer at poses 0, K/3 and 2K/3 (``FANS``); tracks
+   of uniform random joint vectors solved at poses 0, K/3, 2K/3 and K − 1 (``RANDOM_SEEDS``;
+   other branches).
 2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
    reconfigurations (a joint step over its limit), then least squared joint motion. With a
    start q0 the first step is from q0.
-3. **Self-motion refinement**: ``LOCAL_ROUNDS`` times, the chosen chain's self-motion samples
-   (``LOCAL_SAMPLES`` each way, ``LOCAL_STEP`` × the greedy pass's median step apart) join it
-   as candidates and the dynamic program runs again, so the chain can drift along the
-   self-motion where the tracks do not.
+3. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
+   chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
+   apart) join it as candidates and the dynamic program runs again, so the chain can drift
+   along the self-motion where no track does.
 4. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
    by a track that walks towards it in the null space, ``MERGE_CAP`` × the median step per pose
    (:func:`~eosma.ik.path_candidates.merge`).
@@ -34,9 +36,11 @@ from eosma.kinematics import Chain
 
 FANS = ((0.0, 8, 0.25), (1 / 3, 6, 0.3), (2 / 3, 6, 0.3))  # (where, points each way, step rad)
 RANDOM_SEEDS = ((0.0, 6), (1 / 3, 3), (2 / 3, 3), (1.0, 3))  # (where, count)
-LOCAL_ROUNDS = 2
+PULLS = (0.25, 0.5, 1.0, 2.0)  # × the median step: tracks pulled away from the limits
+PULL_AT = (0.0, 0.5, 1.0)
+FAN_PULL = 0.0
+LOCAL_STEPS = (8.0, 4.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
 LOCAL_SAMPLES = 3
-LOCAL_STEP = 2.0
 MERGE_CAP = 1.5
 
 
@@ -89,7 +93,14 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     steps = np.abs(np.diff(Qg[reached], axis=0)).max(axis=1) if reached.sum() > 1 else None
     median = float(np.median(steps)) if steps is not None and steps.size else 1e-2
     median = max(median, 1e-4)
-    seeds, first = [], []
+    seeds, first, pulls = [], [], []
+    for frac in PULL_AT:  # tracks that keep away from the limits, from the greedy answers
+        k = _layer(frac, K)
+        if not reached[k]:
+            continue
+        seeds.append(np.repeat(Qg[k][None], len(PULLS), axis=0))
+        first.append(np.full(len(PULLS), k))
+        pulls.append(np.array(PULLS) * median)
     for frac, count, step in FANS:
         k = _layer(frac, K)
         if not reached[k] or r <= 0:
@@ -99,13 +110,16 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
                            np.repeat(Qg[k][None], len(dirs), axis=0), dirs, step, count)
         seeds.append(out[ok])
         first.append(np.full(int(ok.sum()), k))
+        pulls.append(np.full(int(ok.sum()), FAN_PULL * median))
     for frac, count in RANDOM_SEEDS:
         seeds.append(chain.random_q(rng, count))
         first.append(np.full(count, _layer(frac, K)))
+        pulls.append(np.full(count, FAN_PULL * median))
     S = np.ascontiguousarray(np.vstack(seeds))
     tracks = np.zeros((S.shape[0], K, n))
     ok_t = np.zeros((S.shape[0], K), dtype=np.bool_)
-    pc.follow(*args, S, np.concatenate(first).astype(np.int64), tracks, ok_t)
+    pc.follow(*args, S, np.concatenate(first).astype(np.int64), np.concatenate(pulls), tracks,
+              ok_t)
     C = np.ascontiguousarray(np.concatenate([Qg[None], tracks]).transpose(1, 0, 2))
     valid = np.ascontiguousarray(np.concatenate([reached[None], ok_t]).T)
     C[~valid] = 0.0  # NaN rows of the greedy pass: never read, kept finite
@@ -117,10 +131,10 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     Q[got] = C[np.flatnonzero(got), pick[got]]
     candidates = int(valid.sum())
     layers = np.flatnonzero(got)
-    for _ in range(LOCAL_ROUNDS if r > 0 and layers.size else 0):
+    for factor in LOCAL_STEPS if r > 0 and layers.size else ():
         dirs = np.vstack([_directions(rng, 2, r) for _ in range(layers.size)])
         out, ok = _samples(chain, rows, use_rot, tol, np.repeat(layers, 2),
-                           np.repeat(Q[layers], 2, axis=0), dirs, LOCAL_STEP * median,
+                           np.repeat(Q[layers], 2, axis=0), dirs, factor * median,
                            LOCAL_SAMPLES)
         C2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES, n))
         V2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES), dtype=np.bool_)
