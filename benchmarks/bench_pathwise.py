@@ -6,7 +6,9 @@ half its range; the poses are their FK. solve_path runs from the curve's first j
 once as the greedy pass alone (``smooth=False``) and once by default (greedy, then the global
 stage where it jumps). Per arm and solver: waypoints at 1e-9 (checked by FK here), paths with
 no step over twice the curve's own largest step, reconfigurations (a step over 7°), median and
-p95 wall time. Not a timed test: figures depend on the machine (say which).
+p95 wall time. Then ``--roll-paths`` position + tool-axis paths of new curves, the roll free:
+the default against the goal-path tracker. Not a timed test: figures depend on the machine
+(say which).
 
     PYTHONPATH=src python benchmarks/bench_pathwise.py --paths 50 --poses 1000
 """
@@ -22,6 +24,8 @@ import numpy as np
 from _peers import get_chain
 
 import eosma
+from eosma import goals
+from eosma.ik import goal_path
 
 TOL = 1e-9
 
@@ -79,23 +83,72 @@ def run_arm(name: str, paths: int, poses: int, rng: np.random.Generator) -> dict
     return out
 
 
+def run_roll(name: str, paths: int, poses: int, rng: np.random.Generator) -> dict:
+    """Position + axis (tool z) waypoints of the same curves, roll free: the default
+    (the virtual roll joint through the global solver) against the goal-path tracker
+    (eosma.ik.goal_path, the previous default)."""
+    chain = get_chain(name)
+    out = {k: {"exact_waypoints": 0, "waypoints": 0, "no_jump": 0, "reconfigurations": 0,
+               "times": [], "global": 0} for k in ("goal tracker", "default")}
+    warm = sine_curve(chain, rng, 50)
+    T = chain.fk(warm)
+    ax = [[goals.Axis([0, 0, 1], F[:3, 2])] for F in T]
+    eosma.solve_path(chain, T[:, :3, 3], q0=warm[0], goals=ax, seed=0)
+    goal_path.solve_path(chain, T[:, :3, 3], ax, q0=warm[0], seed=0)
+    for _ in range(paths):
+        Q = sine_curve(chain, rng, poses)
+        T = chain.fk(Q)
+        own = float(np.abs(np.diff(Q, axis=0)).max())
+        ax = [[goals.Axis([0, 0, 1], F[:3, 2])] for F in T]
+        for key in out:
+            t0 = time.perf_counter()
+            if key == "default":
+                res = eosma.solve_path(chain, T[:, :3, 3], q0=Q[0], goals=ax, seed=0)
+            else:
+                res = goal_path.solve_path(chain, T[:, :3, 3], ax, q0=Q[0], seed=0)
+            wall = time.perf_counter() - t0
+            r = out[key]
+            r["times"].append(wall)
+            F = chain.fk(np.nan_to_num(res.q))
+            z = F[:, :3, 2]
+            ang = np.arctan2(np.linalg.norm(np.cross(z, T[:, :3, 2]), axis=1),
+                             (z * T[:, :3, 2]).sum(1))
+            pos = np.linalg.norm(F[:, :3, 3] - T[:, :3, 3], axis=1)
+            r["exact_waypoints"] += int(((pos <= TOL) & (ang <= TOL)).sum())
+            r["waypoints"] += poses
+            steps = np.abs(np.diff(np.vstack([Q[0], res.q]), axis=0)).max(1)
+            r["no_jump"] += bool(np.nanmax(steps) <= 2 * own)
+            r["reconfigurations"] += int((steps > np.deg2rad(7)).sum())
+            r["global"] += res.stage == "global"
+    for r in out.values():
+        t = np.array(r.pop("times"))
+        r["median_s"], r["p95_s"] = float(np.median(t)), float(np.percentile(t, 95))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--paths", type=int, default=50)
     parser.add_argument("--poses", type=int, default=1000)
     parser.add_argument("--robots", default="panda,iiwa14,paper7dof,xarm7")
     parser.add_argument("--seed", type=int, default=28)
+    parser.add_argument("--roll-paths", type=int, default=50,
+                        help="position + axis paths per arm (roll free); 0: none")
     parser.add_argument("--json", help="also write the figures to this file")
     args = parser.parse_args()
     names = [r for r in args.robots.split(",") if r]
     rngs = [np.random.default_rng(s) for s in np.random.SeedSequence(args.seed).spawn(len(names))]
     report = {}
-    print("| arm | solver | waypoints at 1e-9 | paths without a jump | steps over 7° | "
+    print("| arm | path: solver | waypoints at 1e-9 | paths without a jump | steps over 7° | "
           "global stage | median s | p95 s |")
     print("|---|---|---|---|---|---|---|---|")
     for name, rng in zip(names, rngs, strict=True):
         report[name] = run_arm(name, args.paths, args.poses, rng)
-        for key, r in report[name].items():
+        if args.roll_paths:
+            report[name + " free roll"] = run_roll(name, args.roll_paths, args.poses, rng)
+        for key, r in [(k, v) for sec in (name, name + " free roll") if sec in report
+                       for k, v in ((f"{sec.removeprefix(name).strip() or 'pose'}: {k2}", v2)
+                                    for k2, v2 in report[sec].items())]:
             print(f"| {name} | {key} | {r['exact_waypoints']}/{r['waypoints']} | "
                   f"{r['no_jump']}/{args.paths} | {r['reconfigurations']} | {r['global']} | "
                   f"{r['median_s']:.3f} | {r['p95_s']:.3f} |", flush=True)

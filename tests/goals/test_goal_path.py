@@ -47,3 +47,29 @@ def test_a_waypoint_out_of_reach_is_reported_and_the_path_goes_on():
     assert "not reached" in res.discontinuities[0].reason
     with pytest.raises(ValueError, match="q0"):
         solve_path(arm, line, q0=np.zeros(3), goals=[goals.LimitMargin()])
+
+
+def test_a_free_roll_sine_path_takes_the_global_solver_and_uses_the_roll():
+    """Position + axis waypoints (roll free) from the FK of a wide random joint curve: the
+    virtual roll joint (eosma.ik.path_roll) puts them through the global path solver; every
+    waypoint is met at 1e-9 and no joint step is over twice the curve's own largest step
+    (measured: 1.04, 1.25 and 1.09 times it; the greedy pass alone jumps 5.5 rad on the third
+    path)."""
+    from eosma.ik import path_roll
+
+    arm = get_robot("panda")
+    rng = np.random.default_rng(21)
+    half, mid = (arm.upper - arm.lower) / 2, (arm.upper + arm.lower) / 2
+    for _ in range(3):
+        f, ph = rng.uniform(0.3, 1.2, arm.dof), rng.uniform(0, 2 * np.pi, arm.dof)
+        Q = mid + 0.5 * half * np.sin(2 * np.pi * np.linspace(0, 1, 150)[:, None] * f + ph)
+        T = arm.fk(Q)
+        axes = [[goals.Axis([0, 0, 1], F[:3, 2])] for F in T]
+        assert path_roll.roll_axes(axes, T[:, :3, 3]) is not None
+        res = solve_path(arm, T[:, :3, 3], q0=Q[0], goals=axes, seed=2)
+        assert res.success.all() and res.goals == ["Position", "Axis"]
+        assert res.q.shape == Q.shape and res.settings["free_roll"]
+        G = arm.fk(res.q)
+        assert np.linalg.norm(G[:, :3, 3] - T[:, :3, 3], axis=1).max() <= 1e-9
+        assert max(_angle(g[:3, 2], F[:3, 2]) for g, F in zip(G, T, strict=True)) <= 1e-9
+        assert res.max_step <= 2 * np.abs(np.diff(Q, axis=0)).max()

@@ -35,8 +35,13 @@ def solve_path(chain: Chain, poses=None, *, q0=None, tol: float | None = None,
     """EOSMA-LM along poses (or goals per pose): the greedy pass, and where it jumps the global
     stage (:mod:`eosma.ik.path_global`)."""
     if goals is not None or poses is None:
-        from eosma.ik import goal_path
+        from eosma.ik import goal_path, path_roll
 
+        axes = path_roll.roll_axes(goals, poses) if mode != "pose" else None
+        if axes is not None:  # position + axis with a free roll: the global path solver
+            return path_roll.solve_roll_path(chain, poses, *axes, q0=q0, tol=tol,
+                                             max_step=max_step, dt=dt, seed=seed,
+                                             max_failures=max_failures, smooth=smooth)
         return goal_path.solve_path(chain, poses, goals, q0=q0, tol=tol, max_step=max_step,
                                     dt=dt, mode=mode, seed=seed, max_failures=max_failures)
     return path_solve.solve_path(chain, poses, q0=q0, tol=tol, max_step=max_step, dt=dt,

@@ -78,7 +78,7 @@ def _smoothed(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0=None) -> i
 def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
                tol: float | None = None, max_step: float | None = None, dt: float | None = None,
                seed=None, max_failures: int | None = None, null_gain: float = NULL_GAIN,
-               smooth: bool = True) -> PathResult:
+               smooth: bool = True, free_last: bool = False) -> PathResult:
     """EOSMA-LM along ``poses`` in order.
 
     1. **Greedy pass**: pose k is refined from the answer to pose k − 1 (pose 0 from ``q0``;
@@ -96,7 +96,8 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
     A path with no jump is the greedy pass's, at its cost. A pose not reached, a pose the greedy
     pass reached only from a fallback start, and each step over the limits are reported as a
     :class:`Discontinuity`; the steps over the limits also as a :class:`Reconfiguration`
-    (index, joint step, reason)."""
+    (index, joint step, reason). ``free_last``: the last joint is a virtual one
+    (:mod:`eosma.ik.path_roll`), free of the step limits and left out of the steps."""
     t0 = time.perf_counter()
     tol, max_failures, null_gain = _check(tol, max_failures, null_gain)
     smooth = flag(smooth, "smooth")
@@ -123,6 +124,9 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
     success = _success(S, tol, use_rot)
     success &= np.array([b is None for b in bad])  # a bad row is never reached
     limit, rule = step_limits(chain, dt, max_step)
+    arm = chain.dof - 1 if free_last else chain.dof  # the joints whose steps count
+    if free_last:
+        limit[-1] = np.inf
     lead = start if given else None
 
     def jumps(P: np.ndarray) -> np.ndarray:
@@ -131,7 +135,7 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
         return over_limit(np.vstack([first, np.diff(P, axis=0)]), limit)
 
     sweeps, stage, found = 0, "greedy", None
-    if smooth and k > 2 and (_has_jump(Q[success]) or jumps(Q).any()):
+    if smooth and k > 2 and (_has_jump(Q[success][:, :arm]) or jumps(Q).any()):
         errors = S[:, [_solver.POS, _solver.ROT]]
         fixed = ~success
         fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
@@ -158,6 +162,7 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
     moves = np.diff(np.vstack([start, Q]), axis=0)
     if not given:
         moves[0] = 0.0
+    moves[:, arm:] = 0.0
     first_free = rule == DEFAULT_RULE  # the step from q0 counts under a given limit
     steps = np.abs(moves).max(axis=1)
     over = over_limit(moves, limit) & np.concatenate([[not first_free], success[:-1]])
