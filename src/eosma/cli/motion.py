@@ -24,7 +24,8 @@ from eosma.cli.common import (
 )
 from eosma.cli.demo import DEMO_TARGET
 from eosma.cli.io import InputError, check_out_dir, json_text, note
-from eosma.cli.rows import csv_bool, read_rows_file, scale_rows, write_csv
+from eosma.cli.path_files import read_pose_file, relative_to
+from eosma.cli.rows import csv_bool, scale_rows, write_csv
 from eosma.extras import require
 from eosma.trajectory import DURATION, STEPS
 
@@ -92,8 +93,18 @@ def _path_poses(args: argparse.Namespace, chain, q0: np.ndarray | None) -> np.nd
             raise InputError("give either --poses-file or --start and --end, not both")
         if args.steps is not None:
             raise InputError("--steps goes with --start and --end (a straight line)")
-        return scale_rows(read_rows_file(args.poses_file, "--poses-file"), args, chain,
-                           "--poses-file")
+        arr, args.file_dt = read_pose_file(args.poses_file, "--poses-file")
+        poses = scale_rows(arr, args, chain, "--poses-file")
+        if args.relative:
+            if q0 is None:
+                raise InputError("--relative needs --q0: the path starts at its tool pose")
+            if poses.ndim != 3:
+                raise InputError("--relative needs full poses (quaternion rows or 4×4 "
+                                 "matrices) in --poses-file")
+            poses = relative_to(poses, chain.fk(q0))
+        return poses
+    if args.relative:
+        raise InputError("--relative goes with --poses-file")
     if args.start is None or args.end is None:
         raise InputError("give the path: --start X Y Z A B G and --end X Y Z A B G, or "
                          "--poses-file FILE")
@@ -224,7 +235,8 @@ def cmd_path(args: argparse.Namespace) -> int:
         q0, seed = first.q, first.seed
         if not first.success:
             note(f"pose 0 not reached ({first.reason}); the path starts from the best found")
-    res = solve_path(chain, poses, q0=q0, max_step=max_step, dt=args.dt, mode=args.mode,
+    dt = args.dt if args.dt is not None else getattr(args, "file_dt", None)
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, dt=dt, mode=args.mode,
                      seed=seed, smooth=args.smooth)
     unit = args.angle_unit
     out.mkdir(parents=True, exist_ok=True)
@@ -245,7 +257,7 @@ def cmd_path(args: argparse.Namespace) -> int:
             "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
             "discontinuities": [{"index": d.index, "reason": d.reason}
                                 for d in res.discontinuities],
-            "stage": res.stage, "dt": args.dt,
+            "stage": res.stage, "dt": dt,
             "reconfigurations": [r.as_dict() for r in res.reconfigurations],
             "csv": str(csv_file), "figure": None if figure is None else str(figure)}))
         return 0 if ok else 1

@@ -278,7 +278,12 @@ def add_path_parser(sub) -> None:
                    help=f"poses on the straight line, both ends included, in [2, "
                         f"{MAX_PATH_STEPS}] (default {PATH_STEPS})")
     p.add_argument("--poses-file", metavar="FILE", type=file_name,
-                   help="the poses instead, one per row, as for `eosma solve --targets-file`")
+                   help="the poses instead, one per row: as for `eosma solve --targets-file`, "
+                        "or CSV / JSON / .npy rows of x y z qx qy qz qw (a header names the "
+                        "columns, any order, with an optional time column t)")
+    p.add_argument("--relative", action="store_true",
+                   help="--poses-file's poses are relative to its first; the path starts at "
+                        "the tool pose of --q0")
     p.add_argument("--q0", nargs="+", type=real(), metavar="Q",
                    help="the joints to start from (default: solve the first pose)")
     p.add_argument("--max-step", type=real(0, low_open=True), metavar="ANGLE",
