@@ -113,3 +113,33 @@ def test_dt_gives_time_stamps_velocities_and_accelerations():
     assert solve_path(chain, chain.fk(Q), q0=Q[0], seed=0).t is None
     with pytest.raises(ValueError, match="dt"):
         solve_path(chain, chain.fk(Q), q0=Q[0], dt=-1.0)
+
+
+def test_dt_and_the_urdf_velocity_limits_give_per_joint_step_limits(tmp_path):
+    from eosma.kinematics import Chain
+    from eosma.kinematics.urdf import load_urdf
+
+    joint = ('<joint name="{0}" type="revolute"><parent link="{1}"/><child link="{2}"/>'
+             '<origin xyz="0 0 0.3"/><axis xyz="{3}"/>'
+             '<limit lower="-2" upper="2" effort="1" {4}/></joint>')
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text('<robot name="r">' + "".join(f'<link name="l{i}"/>' for i in range(4))
+                    + joint.format("j1", "l0", "l1", "0 0 1", 'velocity="2.0"')
+                    + joint.format("j2", "l1", "l2", "0 1 0", 'velocity="1.5"')
+                    + joint.format("j3", "l2", "l3", "0 1 0", "") + "</robot>")
+    assert load_urdf(urdf).velocity.tolist() == [2.0, 1.5, np.inf]
+    arm = get_robot("panda")
+    v = np.linspace(0.5, 2.0, 7)
+    fast = Chain(name="panda-v", frames=arm.frames, joint_types=arm.joint_types,
+                 lower=arm.lower, upper=arm.upper, velocity=v)
+    Q = _sine_path(arm, 80, np.random.default_rng(15))
+    res = solve_path(fast, fast.fk(Q), q0=Q[0], seed=0, dt=0.01)
+    assert res.settings["step_limit_rule"].startswith("dt ×")
+    moves = np.diff(np.vstack([Q[0], res.q]), axis=0)
+    over = np.flatnonzero((np.abs(moves) > 0.01 * v).any(axis=1))
+    assert over.size and [r.index for r in res.reconfigurations] == over.tolist()
+    for r in res.reconfigurations:
+        np.testing.assert_array_equal(r.step, moves[r.index])
+    with pytest.raises(ValueError, match="velocity limits"):
+        Chain(name="x", frames=arm.frames, joint_types=arm.joint_types, lower=arm.lower,
+              upper=arm.upper, velocity=np.zeros(7))

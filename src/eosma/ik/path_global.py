@@ -163,11 +163,16 @@ DEFAULT_RULE = "7° (no dt with velocity limits, no max_step)"
 def step_limits(chain: Chain, dt: float | None, max_step: float | None) -> tuple[np.ndarray,
                                                                                   str]:
     """Per-joint step limits (n,) rad and the rule that gave them: ``dt`` × the chain's
-    velocity limits (``chain.velocity``, rad/s, where the chain has them), else ``max_step``
-    for every joint, else ``DEFAULT_STEP`` (7°: CppFlow's reconfiguration rule)."""
-    velocity = getattr(chain, "velocity", None)
+    velocity limits (``chain.velocity``, rad/s, from a URDF's ``<limit velocity>``; a joint
+    without one gets ``max_step``, else no limit), else ``max_step`` for every joint, else
+    ``DEFAULT_STEP`` (7°: CppFlow's reconfiguration rule). The built-in DH robots carry no
+    velocity limits: give ``max_step`` with them."""
+    velocity = chain.velocity
     if dt is not None and velocity is not None:
-        return np.asarray(velocity, dtype=float) * dt, "dt × velocity limits"
+        limit = np.asarray(velocity, dtype=float) * dt
+        if max_step is not None:  # where a joint has no velocity limit
+            limit = np.where(np.isinf(limit), float(max_step), limit)
+        return limit, "dt × the URDF's velocity limits"
     if max_step is not None:
         return np.full(chain.dof, float(max_step)), "max_step"
     return np.full(chain.dof, DEFAULT_STEP), DEFAULT_RULE

@@ -74,7 +74,9 @@ def extended(chain: Chain, local_axis: np.ndarray) -> tuple[Chain, np.ndarray]:
                  joint_types=np.append(chain.joint_types, 0),
                  lower=np.append(chain.lower, -ROLL_RANGE),
                  upper=np.append(chain.upper, ROLL_RANGE),
-                 joint_names=(*chain.joint_names, "roll")), A
+                 joint_names=(*chain.joint_names, "roll"),
+                 velocity=None if chain.velocity is None else np.append(chain.velocity,
+                                                                        np.inf)), A
 
 
 def solve_roll_path(chain: Chain, positions, local: np.ndarray, directions: np.ndarray, *,

@@ -79,6 +79,9 @@ class Chain:
     joint_names: tuple[str, ...] = ()
     description: str = ""
     named_configurations: Mapping[str, np.ndarray] = field(default_factory=dict)  # read-only
+    # per-joint velocity limits (rad/s; m/s for a prismatic joint), as a URDF gives them; inf
+    # where a joint has none; None: the chain has none (solve_path's dt needs them)
+    velocity: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         frames = np.ascontiguousarray(real_array(self.frames, "chain transforms", finite=False))
@@ -120,6 +123,14 @@ class Chain:
             array.setflags(write=False)
             object.__setattr__(self, attr, array)
         object.__setattr__(self, "joint_names", names)
+        if self.velocity is not None:
+            v = np.array(real_array(self.velocity, "velocity limits", finite=False),
+                         dtype=np.float64).reshape(-1)
+            if v.shape != (n,) or not np.all(v > 0):  # NaN fails too
+                raise ValueError(f"velocity limits must be {n} positive numbers (inf: none), "
+                                 f"got {v.tolist()}")
+            v.setflags(write=False)
+            object.__setattr__(self, "velocity", v)
 
     # ----------------------------------------------------------------- construction
     @classmethod

@@ -142,6 +142,7 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
     lower: list[float] = []
     upper: list[float] = []
     names: list[str] = []
+    velocity: list[float] = []  # the URDF's <limit velocity>, inf where absent
     for j in path:
         origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
         if j.type == "fixed":
@@ -170,10 +171,13 @@ def load_urdf(source: str | Path, *, base_link: str | None = None, tip_link: str
         lower.append(lo)
         upper.append(hi)
         names.append(j.name)
+        speed = None if j.limit is None else getattr(j.limit, "velocity", None)
+        velocity.append(float(speed) if speed is not None and float(speed) > 0 else np.inf)
     if not types:
         raise URDFError(f"no moving joint between {base_link!r} and {tip_link!r}")
     frames = np.stack([m[:3, :] for m in mats])
     return Chain(name=name or model.robot.name or "urdf", frames=frames,
                  joint_types=np.array(types, dtype=np.int64), lower=np.array(lower),
                  upper=np.array(upper), joint_names=tuple(names),
-                 description=f"URDF {model.robot.name}: {base_link} → {tip_link}")
+                 description=f"URDF {model.robot.name}: {base_link} → {tip_link}",
+                 velocity=None if np.isinf(velocity).all() else np.array(velocity))
