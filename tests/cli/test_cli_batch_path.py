@@ -375,3 +375,15 @@ def test_path_steps_are_capped_with_the_figure(capsys, tmp_path):
     assert code != 0 and "1000000" in err
     with pytest.raises(ValueError, match="128 MB"):
         straight_line(np.eye(4), np.eye(4), 10**7)
+
+
+@pytest.mark.slow
+def test_path_plot_with_dt_draws_velocities(capsys, tmp_path, panda):
+    pytest.importorskip("matplotlib")
+    start, end = line_ends(panda)
+    out = tmp_path / "p"
+    code, _, _ = run(capsys, "path", "--robot", "panda", "--start", *start, "--end", *end,
+                     "--steps", 20, "--dt", 0.05, "--out", out, "--seed", 1, "--plot",
+                     "--format", "svg")
+    svg = (out / "path.svg").read_text()
+    assert code == 0 and "joint velocity" in svg and "time (s)" in svg

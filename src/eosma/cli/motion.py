@@ -162,15 +162,24 @@ def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
 
 
 def _plot_path(res, path: Path, angle_unit: str) -> None:
-    """Joint angles along the path, and the position / rotation errors (log scale), with each
-    discontinuity as a vertical line."""
+    """Joint angles along the path (with ``dt`` also their velocities and accelerations,
+    against time), and the position / rotation errors (log scale), with each discontinuity
+    as a vertical line."""
     plt = pyplot()
-    x = np.arange(res.q.shape[0])
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.5, 5.6), dpi=150)
-    q = from_rad(res.q, angle_unit)
-    for j in range(q.shape[1]):
-        top.plot(x, q[:, j], lw=1.2, label=f"θ{j + 1}")
-    top.set_ylabel(f"joint angle ({'°' if angle_unit == 'deg' else 'rad'})")
+    timed = res.t is not None and res.qd is not None and res.qdd is not None
+    x = res.t if timed else np.arange(res.q.shape[0])
+    sign = "°" if angle_unit == "deg" else "rad"
+    panels = [(from_rad(res.q, angle_unit), f"joint angle ({sign})")]
+    if timed:
+        panels += [(from_rad(res.qd, angle_unit), f"joint velocity ({sign}/s)"),
+                   (from_rad(res.qdd, angle_unit), f"joint acceleration ({sign}/s²)")]
+    fig, axes = plt.subplots(len(panels) + 1, 1, sharex=True,
+                             figsize=(6.5, 2.8 * (len(panels) + 1)), dpi=150)
+    top, bottom = axes[0], axes[-1]
+    for ax, (data, label) in zip(axes, panels, strict=False):
+        for j in range(data.shape[1]):
+            ax.plot(x, data[:, j], lw=1.2, label=f"θ{j + 1}")
+        ax.set_ylabel(label)
     top.legend(ncol=4, fontsize=7)
     bottom.semilogy(x, np.maximum(res.position_error, ERROR_FLOOR), lw=1.2,
                     label="position error (m)")
@@ -181,13 +190,13 @@ def _plot_path(res, path: Path, angle_unit: str) -> None:
     if tol:
         bottom.axhline(tol, ls=":", color="grey", lw=1, label=f"tolerance {tol:g}")
     for k, gap in enumerate(res.discontinuities):
-        for ax in (top, bottom):
-            ax.axvline(gap.index, color="crimson", lw=0.8, alpha=0.6,
+        for ax in axes:
+            ax.axvline(x[gap.index], color="crimson", lw=0.8, alpha=0.6,
                        label="discontinuity" if k == 0 and ax is bottom else None)
-    bottom.set_xlabel("pose index")
+    bottom.set_xlabel("time (s)" if timed else "pose index")
     bottom.set_ylabel("error")
     bottom.legend(fontsize=7)
-    for ax in (top, bottom):
+    for ax in axes:
         ax.grid(alpha=0.3)
     top.set_title(f"{len(x)} poses, {int(res.success.sum())} solved, "
                   f"{len(res.discontinuities)} discontinuities")
