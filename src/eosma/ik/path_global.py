@@ -39,7 +39,7 @@ RANDOM_SEEDS = ((0.0, 6), (1 / 3, 3), (2 / 3, 3), (1.0, 3))  # (where, count)
 PULLS = (0.25, 0.5, 1.0, 2.0)  # × the median step: tracks pulled away from the limits
 PULL_AT = (0.0, 0.5, 1.0)
 FAN_PULL = 0.0
-LOCAL_STEPS = (8.0, 4.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
+LOCAL_STEPS = (8.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
 LOCAL_SAMPLES = 3
 MERGE_CAP = 1.5
 
@@ -60,13 +60,17 @@ def _layer(frac: float, k: int) -> int:
     return min(round(frac * (k - 1)), k - 1)
 
 
-def _directions(rng: np.random.Generator, count: int, r: int) -> np.ndarray:
+def _directions(rng: np.random.Generator, count: int, r: int,
+                pairs: bool = False) -> np.ndarray:
     """``count`` first directions in an r-dimensional null space: ±e₁ for r = 1, else random
-    unit vectors (and their opposites)."""
+    unit vectors and their opposites (all of them, then their opposites; with ``pairs`` each
+    one followed by its opposite)."""
     if r == 1:
         return np.tile([[1.0], [-1.0]], (count // 2, 1))
     half = rng.normal(size=(count // 2, r))
     half /= np.linalg.norm(half, axis=1, keepdims=True)
+    if pairs:
+        return np.stack([half, -half], axis=1).reshape(-1, r)
     return np.vstack([half, -half])
 
 
@@ -132,7 +136,7 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     candidates = int(valid.sum())
     layers = np.flatnonzero(got)
     for factor in LOCAL_STEPS if r > 0 and layers.size else ():
-        dirs = np.vstack([_directions(rng, 2, r) for _ in range(layers.size)])
+        dirs = _directions(rng, 2 * layers.size, r, pairs=True)
         out, ok = _samples(chain, rows, use_rot, tol, np.repeat(layers, 2),
                            np.repeat(Q[layers], 2, axis=0), dirs, factor * median,
                            LOCAL_SAMPLES)

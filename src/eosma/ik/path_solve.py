@@ -34,7 +34,7 @@ from eosma.kinematics import Chain
 JUMP_FACTOR = 2.0  # solve_path smooths a path with a step over this × its median step
 SMOOTH_SWEEPS = 50  # at most, of solve_path's smoothing (about 10 are kept on a 7-DOF arm)
 _DT = Param(None, 0, low_open=True)  # s between poses
-GLOBAL_SWEEPS = 20  # at most, of the smoothing after the global stage
+GLOBAL_SWEEPS = 8  # at most, of the smoothing after the global stage
 
 
 def _has_jump(Q: np.ndarray) -> bool:
