@@ -20,7 +20,7 @@ from eosma.ik._solver import FROM_X0, NOT_REACHED, STATUS, WITHIN
 from eosma.ik.goal_batch import tables
 from eosma.ik.goal_solve import _FROM, GLOBAL_STARTS, _budget
 from eosma.ik.hybrid import _MAX_STEP, NULL_GAIN, _check
-from eosma.ik.path_global import DEFAULT_RULE, over_limit, step_limits
+from eosma.ik.path_limits import DEFAULT_RULE, over_limit, step_limits
 from eosma.ik.path_solve import _DT
 from eosma.ik.result import Discontinuity, PathResult, Reconfiguration
 from eosma.ik.starts import joint_rows, named, root_words

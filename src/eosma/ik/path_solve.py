@@ -23,7 +23,7 @@ from eosma.ik.hybrid import (
 from eosma.ik.outcome import FOUND_FROM as _FOUND_FROM
 from eosma.ik.outcome import reason as _reason
 from eosma.ik.outcome import success as _success
-from eosma.ik.path_global import DEFAULT_RULE, global_chain, over_limit, seed_rng, step_limits
+from eosma.ik.path_limits import DEFAULT_RULE, over_limit, seed_rng, step_limits
 from eosma.ik.result import Discontinuity, PathResult, Reconfiguration
 from eosma.ik.starts import joint_rows, root_words
 from eosma.ik.starts import named as _named
@@ -73,6 +73,29 @@ def _smoothed(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0=None) -> i
             chain.frames, chain.joint_types, chain.lower, chain.upper, _read_only(rows),
             use_rot, tol, Q, fixed, sweeps, errors)
     return int(kept)
+
+
+def _report(chain, rows, S, success, over, moves, limit, rule, stage, tol, use_rot, bad):
+    """The path's discontinuities and reconfigurations, pose by pose."""
+    k = rows.shape[0]
+    breaks, reconfigs = [], []
+    for i in range(k):
+        status = int(S[i, _solver.STATUS])
+        if not success[i]:
+            breaks.append(Discontinuity(i, "not reached: " + _reason(
+                chain, S[i], rows[i, 0, :, 3], tol, use_rot, bad[i])))
+        elif over[i]:
+            j = int(np.argmax(np.abs(moves[i]) - limit))
+            why = (f"joint {j + 1} steps {abs(moves[i, j]):.3g} rad, over its limit "
+                   f"{limit[j]:.3g} ({rule}): "
+                   + ("no chain under the limits among the global stage's candidates"
+                      if stage == "global" else "the greedy pass left the branch here"))
+            reconfigs.append(Reconfiguration(i, moves[i].copy(), why))
+            breaks.append(Discontinuity(i, why))
+        elif stage == "greedy" and status != _solver.FROM_Q_REF:
+            breaks.append(Discontinuity(i, f"reached only from a {_FOUND_FROM[status]} start, "
+                                           f"off the branch of the previous pose"))
+    return breaks, reconfigs
 
 
 def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
@@ -139,6 +162,8 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
         errors = S[:, [_solver.POS, _solver.ROT]]
         fixed = ~success
         fixed[1:] |= ~success[:-1]  # the first pose after a gap starts a new segment
+        from eosma.ik.path_global import global_chain  # compiled: loaded with the first jump
+
         found = global_chain(chain, _read_only(rows), use_rot, tol, Q, success, lead, limit,
                              seed_rng(root))
         Qn = found.q.copy()
@@ -166,23 +191,8 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
     first_free = rule == DEFAULT_RULE  # the step from q0 counts under a given limit
     steps = np.abs(moves).max(axis=1)
     over = over_limit(moves, limit) & np.concatenate([[not first_free], success[:-1]])
-    breaks, reconfigs = [], []
-    for i in range(k):
-        status = int(S[i, _solver.STATUS])
-        if not success[i]:
-            breaks.append(Discontinuity(i, "not reached: " + _reason(
-                chain, S[i], rows[i, 0, :, 3], tol, use_rot, bad[i])))
-        elif over[i]:
-            j = int(np.argmax(np.abs(moves[i]) - limit))
-            why = (f"joint {j + 1} steps {abs(moves[i, j]):.3g} rad, over its limit "
-                   f"{limit[j]:.3g} ({rule}): "
-                   + ("no chain under the limits among the global stage's candidates"
-                      if stage == "global" else "the greedy pass left the branch here"))
-            reconfigs.append(Reconfiguration(i, moves[i].copy(), why))
-            breaks.append(Discontinuity(i, why))
-        elif stage == "greedy" and status != _solver.FROM_Q_REF:
-            breaks.append(Discontinuity(i, f"reached only from a {_FOUND_FROM[status]} start, "
-                                           f"off the branch of the previous pose"))
+    breaks, reconfigs = _report(chain, rows, S, success, over, moves, limit, rule, stage, tol,
+                                use_rot, bad)
     return PathResult(
         q=Q, success=success, position_error=S[:, _solver.POS].copy(),
         rotation_error=S[:, _solver.ROT].copy() if has_rotation else np.full(k, np.nan),
