@@ -6,8 +6,9 @@ the candidates are the same on any number of threads):
 * :func:`follow` tracks a seed configuration along the poses, forwards to the last pose and
   backwards to the first from the pose it is placed at, each pose refined from the previous
   answer by :func:`~eosma.ik.lm_kernels.converge` (Gauss–Newton steps are least-norm steps,
-  so a track follows the branch of its seed). A pose a track does not reach ends it in that
-  direction. Seeds drawn at random reach their first pose with a longer run.
+  so a track follows the branch of its seed). A pose a track does not reach is passed over
+  (the next starts from the last answer); ``MAX_MISSES`` in a row end it in that direction.
+  Seeds drawn at random reach their first pose with a longer run.
 * :func:`self_motion` walks a solution along its self-motion manifold: a step of ``step`` rad
   along the Jacobian's null space (the direction carried from step to step, so a walk does not
   turn back), then the projection back onto the pose to ``tol``; a walk ends at a pose it does
@@ -26,6 +27,7 @@ from eosma.kinematics._kernels import fk_jacobian
 
 TRACK_STEPS = 30  # LM steps of a track from the previous pose
 SEED_STEPS = 200  # LM steps of a random seed at its first pose
+MAX_MISSES = 20  # poses in a row a track may miss (out of reach) before it ends
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -55,11 +57,19 @@ def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, Q,
             for j in range(n):
                 q[j] = Q[s, a, j]
             k = a + direction
-            while 0 <= k < K:
+            misses = 0
+            while 0 <= k < K and misses < MAX_MISSES:
+                for j in range(n):
+                    goal[j] = q[j]  # the last answer, to go on from after a miss
                 pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1),
                                        use_rot, tol, np.int64(TRACK_STEPS))
                 if not (pos <= tol and ang <= tol):
-                    break
+                    misses += 1
+                    for j in range(n):
+                        q[j] = goal[j]
+                    k += direction
+                    continue
+                misses = 0
                 if pull[s] > 0.0:
                     for j in range(n):
                         u = (2.0 * q[j] - lb[j] - ub[j]) / (ub[j] - lb[j])
