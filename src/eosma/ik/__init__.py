@@ -2,10 +2,17 @@
 
 from eosma.ik.methods import IKMethod, get_ik_method, ik_method_names, register_ik_method
 from eosma.ik.path import straight_line
-from eosma.ik.result import Discontinuity, IKBatchResult, IKResult, PathResult
+from eosma.ik.result import (
+    Discontinuity,
+    IKBatchResult,
+    IKResult,
+    PathResult,
+    Reconfiguration,
+)
 from eosma.ik.solve import solve_ik, solve_ik_batch, solve_path
 from eosma.ik.target import Target, as_target, ik_problem
 
-__all__ = ["Discontinuity", "IKBatchResult", "IKMethod", "IKResult", "PathResult", "Target",
+__all__ = ["Discontinuity", "IKBatchResult", "IKMethod", "IKResult", "PathResult",
+           "Reconfiguration", "Target",
            "as_target", "get_ik_method", "ik_method_names", "ik_problem", "register_ik_method",
            "solve_ik", "solve_ik_batch", "solve_path", "straight_line"]
