@@ -6,7 +6,8 @@ R_k · path_R_offset) from a CppFlow checkout (``--cppflow``, e.g. a clone of
 github.com/jstmn/cppflow). The poses are for the Panda's ``panda_hand`` frame (at the flange,
 turned −45° about z), so eosma's Panda (flange, link 8) aims at T_k · Rz(45°). Obstacles are
 not modelled. Per path: waypoints at 1e-9 (by FK here), reconfigurations (a joint step over 7°,
-CppFlow's rule), the largest step, wall time; solve_path without q0 (the start chosen).
+CppFlow's rule, between waypoints both at 1e-9), the largest such step, wall time; solve_path
+without q0 (the start chosen).
 
     PYTHONPATH=src python benchmarks/bench_field_paths.py --cppflow /path/to/cppflow
 """
@@ -69,8 +70,9 @@ def main() -> None:
                       D[:, 1, 0] - D[:, 0, 1]], 1)
         ang = np.arctan2(np.linalg.norm(w, axis=1) / 2, (np.trace(D, axis1=1, axis2=2) - 1) / 2)
         pos = np.linalg.norm(F[:, :3, 3] - T[:, :3, 3], axis=1)
-        steps = np.abs(np.diff(res.q, axis=0)).max(1)
-        print(f"| {name} | {len(T)} | {int(((pos <= 1e-9) & (ang <= 1e-9)).sum())} | "
+        exact = (pos <= 1e-9) & (ang <= 1e-9)
+        steps = np.abs(np.diff(res.q, axis=0)).max(1)[exact[1:] & exact[:-1]]  # both exact
+        print(f"| {name} | {len(T)} | {int(exact.sum())} | "
               f"{int((steps > np.deg2rad(7)).sum())} | {np.rad2deg(steps.max()):.2f} | "
               f"{res.stage} | {wall:.3f} |", flush=True)
 
