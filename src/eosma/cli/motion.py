@@ -24,12 +24,13 @@ from eosma.cli.common import (
 )
 from eosma.cli.demo import DEMO_TARGET
 from eosma.cli.io import InputError, check_out_dir, json_text, note
-from eosma.cli.rows import csv_bool, read_rows_file, scale_rows, write_csv
+from eosma.cli.path_files import read_pose_file, relative_to
+from eosma.cli.rows import csv_bool, scale_rows, write_csv
 from eosma.extras import require
 from eosma.trajectory import DURATION, STEPS
 
 PATH_STEPS = 200  # poses of a straight-line path by default
-MAX_PATH_STEPS = 10**7  # as eosma.ik.straight_line
+MAX_PATH_STEPS = 10**6  # as eosma.ik.straight_line (128 MB of pose matrices)
 MAX_SIM_STEPS = int(STEPS.high)  # samples of a simulated motion
 SIM_DURATION = (DURATION.low, DURATION.high)  # s: a motion's time
 ERROR_FLOOR = 1e-17  # exact zeros drawn here on the log-scale error panel
@@ -92,8 +93,18 @@ def _path_poses(args: argparse.Namespace, chain, q0: np.ndarray | None) -> np.nd
             raise InputError("give either --poses-file or --start and --end, not both")
         if args.steps is not None:
             raise InputError("--steps goes with --start and --end (a straight line)")
-        return scale_rows(read_rows_file(args.poses_file, "--poses-file"), args, chain,
-                           "--poses-file")
+        arr, args.file_dt = read_pose_file(args.poses_file, "--poses-file")
+        poses = scale_rows(arr, args, chain, "--poses-file")
+        if args.relative:
+            if q0 is None:
+                raise InputError("--relative needs --q0: the path starts at its tool pose")
+            if poses.ndim != 3:
+                raise InputError("--relative needs full poses (quaternion rows or 4×4 "
+                                 "matrices) in --poses-file")
+            poses = relative_to(poses, chain.fk(q0))
+        return poses
+    if args.relative:
+        raise InputError("--relative goes with --poses-file")
     if args.start is None or args.end is None:
         raise InputError("give the path: --start X Y Z A B G and --end X Y Z A B G, or "
                          "--poses-file FILE")
@@ -151,15 +162,24 @@ def _path_q0(args: argparse.Namespace, chain) -> np.ndarray | None:
 
 
 def _plot_path(res, path: Path, angle_unit: str) -> None:
-    """Joint angles along the path, and the position / rotation errors (log scale), with each
-    discontinuity as a vertical line."""
+    """Joint angles along the path (with ``dt`` also their velocities and accelerations,
+    against time), and the position / rotation errors (log scale), with each discontinuity
+    as a vertical line."""
     plt = pyplot()
-    x = np.arange(res.q.shape[0])
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.5, 5.6), dpi=150)
-    q = from_rad(res.q, angle_unit)
-    for j in range(q.shape[1]):
-        top.plot(x, q[:, j], lw=1.2, label=f"θ{j + 1}")
-    top.set_ylabel(f"joint angle ({'°' if angle_unit == 'deg' else 'rad'})")
+    timed = res.t is not None and res.qd is not None and res.qdd is not None
+    x = res.t if timed else np.arange(res.q.shape[0])
+    sign = "°" if angle_unit == "deg" else "rad"
+    panels = [(from_rad(res.q, angle_unit), f"joint angle ({sign})")]
+    if timed:
+        panels += [(from_rad(res.qd, angle_unit), f"joint velocity ({sign}/s)"),
+                   (from_rad(res.qdd, angle_unit), f"joint acceleration ({sign}/s²)")]
+    fig, axes = plt.subplots(len(panels) + 1, 1, sharex=True,
+                             figsize=(6.5, 2.8 * (len(panels) + 1)), dpi=150)
+    top, bottom = axes[0], axes[-1]
+    for ax, (data, label) in zip(axes, panels, strict=False):
+        for j in range(data.shape[1]):
+            ax.plot(x, data[:, j], lw=1.2, label=f"θ{j + 1}")
+        ax.set_ylabel(label)
     top.legend(ncol=4, fontsize=7)
     bottom.semilogy(x, np.maximum(res.position_error, ERROR_FLOOR), lw=1.2,
                     label="position error (m)")
@@ -170,23 +190,45 @@ def _plot_path(res, path: Path, angle_unit: str) -> None:
     if tol:
         bottom.axhline(tol, ls=":", color="grey", lw=1, label=f"tolerance {tol:g}")
     for k, gap in enumerate(res.discontinuities):
-        for ax in (top, bottom):
-            ax.axvline(gap.index, color="crimson", lw=0.8, alpha=0.6,
+        for ax in axes:
+            ax.axvline(x[gap.index], color="crimson", lw=0.8, alpha=0.6,
                        label="discontinuity" if k == 0 and ax is bottom else None)
-    bottom.set_xlabel("pose index")
+    bottom.set_xlabel("time (s)" if timed else "pose index")
     bottom.set_ylabel("error")
     bottom.legend(fontsize=7)
-    for ax in (top, bottom):
+    for ax in axes:
         ax.grid(alpha=0.3)
     top.set_title(f"{len(x)} poses, {int(res.success.sum())} solved, "
                   f"{len(res.discontinuities)} discontinuities")
     save_figure(fig, path)
 
 
+def _path_csv(csv_file: Path, res, unit: str) -> None:
+    """path.csv: every angle in ``unit`` (joints, steps, velocities per s, accelerations per
+    s²), errors in m and rad, each column's unit in its name."""
+    n = res.q.shape[1]
+    u = "deg" if unit == "deg" else "rad"
+    header = ["index"] + (["t_s"] if res.t is not None else []) + [
+        "success", "position_error_m", "rotation_error_rad", f"step_{u}"] + [
+        f"q{j + 1}_{u}" for j in range(n)]
+    columns = [from_rad(res.q, unit)]
+    if res.qd is not None:
+        header += [f"qd{j + 1}_{u}_per_s" for j in range(n)]
+        header += [f"qdd{j + 1}_{u}_per_s2" for j in range(n)]
+        columns += [from_rad(res.qd, unit), from_rad(res.qdd, unit)]
+    data = np.hstack(columns).tolist()
+    steps = from_rad(res.steps, unit).tolist()
+    write_csv(csv_file, header, (
+        [i, *([float(res.t[i])] if res.t is not None else []), csv_bool(res.success[i]),
+         float(res.position_error[i]), float(res.rotation_error[i]), steps[i], *data[i]]
+        for i in range(len(data))))
+
+
 def cmd_path(args: argparse.Namespace) -> int:
     from eosma.ik import solve_ik, solve_path
 
-    require("matplotlib", "path (its figure)")
+    if args.plot:
+        require("matplotlib", "path --plot (its figure)")
     out = check_out_dir(args.out, "--out")
     chain = chain_of(args)
     q0 = _path_q0(args, chain)
@@ -202,23 +244,21 @@ def cmd_path(args: argparse.Namespace) -> int:
         q0, seed = first.q, first.seed
         if not first.success:
             note(f"pose 0 not reached ({first.reason}); the path starts from the best found")
-    res = solve_path(chain, poses, q0=q0, max_step=max_step, mode=args.mode, seed=seed,
-                     smooth=args.smooth)
+    dt = args.dt if args.dt is not None else getattr(args, "file_dt", None)
+    res = solve_path(chain, poses, q0=q0, max_step=max_step, dt=dt, mode=args.mode,
+                     seed=seed, smooth=args.smooth)
     unit = args.angle_unit
     out.mkdir(parents=True, exist_ok=True)
-    csv_file, figure = out / "path.csv", out / f"path.{args.format}"
-    q = from_rad(res.q, unit).tolist()
-    write_csv(csv_file, ["index", "success", "position_error_m", "rotation_error_rad",
-                          "step_rad"] + [f"q{j + 1}" for j in range(chain.dof)],
-               ([i, csv_bool(res.success[i]), float(res.position_error[i]),
-                 float(res.rotation_error[i]), float(res.steps[i]), *q[i]]
-                for i in range(len(q))))
-    _plot_path(res, figure, unit)
+    csv_file = out / "path.csv"
+    figure = out / f"path.{args.format}" if args.plot else None
+    _path_csv(csv_file, res, unit)
+    if figure is not None:
+        _plot_path(res, figure, unit)
     solved = int(res.success.sum())
     ok = res.continuous
     if args.json:
         print(json_text({
-            "robot": chain.name, "poses": len(q), "solved": solved, "continuous": ok,
+            "robot": chain.name, "poses": len(res.q), "solved": solved, "continuous": ok,
             "max_step_rad": res.max_step, "mode": res.mode, "seed": res.seed,
             "time_s": res.time_s, "angle_unit": unit,
             "smoothing_sweeps": res.settings["smooth_sweeps"],
@@ -226,10 +266,12 @@ def cmd_path(args: argparse.Namespace) -> int:
             "q0_from": "--q0" if first is None else f"solve_ik ({first.found_from})",
             "discontinuities": [{"index": d.index, "reason": d.reason}
                                 for d in res.discontinuities],
-            "csv": str(csv_file), "figure": str(figure)}))
+            "stage": res.stage, "dt": dt,
+            "reconfigurations": [r.as_dict() for r in res.reconfigurations],
+            "csv": str(csv_file), "figure": None if figure is None else str(figure)}))
         return 0 if ok else 1
     step_unit = "°" if unit == "deg" else " rad"
-    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(q)} poses solved, "
+    print(f"{'success' if ok else 'FAILED'}: {solved} of {len(res.q)} poses solved, "
           f"{len(res.discontinuities)} discontinuities ({chain.name}, {res.mode} mode, seed "
           f"{res.seed})")
     if first is not None:
@@ -245,5 +287,5 @@ def cmd_path(args: argparse.Namespace) -> int:
         print(f"  … and {len(res.discontinuities) - LISTED} more (all in --json)")
     print(f"wall {res.time_s * 1e3:.1f} ms" + ("" if first is None else
                                               f" (+ {first.time_s * 1e3:.1f} ms for q0)"))
-    print(f"wrote {csv_file} and {figure}")
+    print(f"wrote {csv_file}" + ("" if figure is None else f" and {figure}"))
     return 0 if ok else 1

@@ -34,21 +34,29 @@ def solve_batch(chain: Chain, targets=None, *, seed=None, x0=None, q_ref=None,
                               on_progress=on_progress)
 
 
-def solve_path(chain: Chain, poses=None, *, q0, tol: float | None = None,
-               max_step: float | None = None, mode: str | None = None, seed=None,
+def solve_path(chain: Chain, poses=None, *, q0=None, tol: float | None = None,
+               max_step: float | None = None, dt: float | None = None,
+               mode: str | None = None, seed=None,
                max_failures: int | None = None, null_gain: float = hybrid.NULL_GAIN,
                smooth: bool = True, goals=None) -> PathResult:
-    """EOSMA-LM along poses (or goals per pose), each refined from the previous answer."""
+    """EOSMA-LM along poses (or goals per pose): the greedy pass, and where it jumps the global
+    stage (:mod:`eosma.ik.path_global`)."""
     if poses is None and goals is None:
         raise ValueError("solve_path needs poses: (M, 3) positions, (M, 6) poses (x y z α β γ) "
                          "or (M, 4, 4) matrices, or goals=[...] for every pose")
     if goals is None:  # checked here, so that its messages name the poses
         as_pose_rows(poses, "poses")
     if goals is not None or poses is None:
-        from eosma.ik import goal_path
+        from eosma.ik import goal_path, path_roll
 
+        axes = path_roll.roll_axes(goals, poses) if mode != "pose" else None
+        if axes is not None:  # position + axis with a free roll: the global path solver
+            return path_roll.solve_roll_path(chain, poses, *axes, q0=q0, tol=tol,
+                                             max_step=max_step, dt=dt, seed=seed,
+                                             max_failures=max_failures, smooth=smooth)
         return goal_path.solve_path(chain, poses, goals, q0=q0, tol=tol, max_step=max_step,
-                                    mode=mode, seed=seed, max_failures=max_failures)
-    return path_solve.solve_path(chain, poses, q0=q0, tol=tol, max_step=max_step, mode=mode,
+                                    dt=dt, mode=mode, seed=seed, max_failures=max_failures)
+    return path_solve.solve_path(chain, poses, q0=q0, tol=tol, max_step=max_step, dt=dt,
+                                 mode=mode,
                                  seed=seed, max_failures=max_failures, null_gain=null_gain,
                                  smooth=smooth)

@@ -1,0 +1,159 @@
+"""The global stage of ``solve_path`` (issue 28): the smoothest chain of exact solutions along
+the whole path, for a path on which the greedy pass jumps.
+
+1. **Candidates per pose** (all exact to ``tol``, :mod:`eosma.ik.path_candidates`):
+   the greedy pass's answers; tracks followed forwards and backwards along the path from
+   the greedy answers at poses 0, K/2 and K − 1 pulled away from the joint limits in the null
+   space (``PULLS`` × the greedy pass's median step a pose, ``PULL_AT``); tracks of points of
+   the self-motion manifold of the greedy answer at poses 0, K/3 and 2K/3 (``FANS``); tracks
+   of uniform random joint vectors solved at poses 0, K/3, 2K/3 and K − 1 (``RANDOM_SEEDS``;
+   other branches).
+2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
+   reconfigurations (a joint step over its limit), then least squared joint motion. With a
+   start q0 the first step is from q0.
+3. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
+   chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
+   apart) join it as candidates and the dynamic program runs again, so the chain can drift
+   along the self-motion where no track does.
+4. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
+   by a track that walks towards it in the null space, ``MERGE_CAP`` × the median step per pose
+   (:func:`~eosma.ik.path_candidates.merge`).
+
+The caller then smooths the chain (:mod:`eosma.ik.path_smooth`). Every random draw comes from
+a NumPy Generator seeded by the seed's root words (spawn key 28): the same seed gives the
+same path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from eosma.ik import path_candidates as pc
+from eosma.ik.path_dp import best_chain
+from eosma.kinematics import Chain
+
+FANS = ((0.0, 8, 0.25), (1 / 3, 6, 0.3), (2 / 3, 6, 0.3))  # (where, points each way, step rad)
+RANDOM_SEEDS = ((0.0, 6), (1 / 3, 3), (2 / 3, 3), (1.0, 3))  # (where, count)
+PULLS = (0.25, 0.5, 1.0, 2.0)  # × the median step: tracks pulled away from the limits
+PULL_AT = (0.0, 0.5, 1.0)
+FAN_PULL = 0.0
+LOCAL_STEPS = (8.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
+LOCAL_SAMPLES = 3
+MERGE_CAP = 1.5
+
+
+@dataclass
+class GlobalChain:
+    """The global stage's chain: q (K, n) rad, which poses it reached, its reconfigurations
+    (by the dynamic program's count) and the candidates it chose from."""
+
+    q: np.ndarray
+    reached: np.ndarray
+    reconfigurations: int
+    candidates: int
+    tracks: int
+
+
+def _layer(frac: float, k: int) -> int:
+    return min(round(frac * (k - 1)), k - 1)
+
+
+def _directions(rng: np.random.Generator, count: int, r: int,
+                pairs: bool = False) -> np.ndarray:
+    """``count`` first directions in an r-dimensional null space: ±e₁ for r = 1, else random
+    unit vectors and their opposites (all of them, then their opposites; with ``pairs`` each
+    one followed by its opposite)."""
+    if r == 1:
+        return np.tile([[1.0], [-1.0]], (count // 2, 1))
+    half = rng.normal(size=(count // 2, r))
+    half /= np.linalg.norm(half, axis=1, keepdims=True)
+    if pairs:
+        return np.stack([half, -half], axis=1).reshape(-1, r)
+    return np.vstack([half, -half])
+
+
+def _samples(chain: Chain, rows, use_rot, tol, layers, starts, dirs, step, count):
+    """Self-motion walks (:func:`~eosma.ik.path_candidates.self_motion`): (P, count, n) points
+    and where each reached."""
+    out = np.zeros((len(layers), count, chain.dof))
+    ok = np.zeros((len(layers), count), dtype=np.bool_)
+    pc.self_motion(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot,
+                   tol, np.ascontiguousarray(layers, dtype=np.int64),
+                   np.ascontiguousarray(starts), np.ascontiguousarray(dirs), float(step), out,
+                   ok)
+    return out, ok
+
+
+def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: np.ndarray,
+                 reached: np.ndarray, q0: np.ndarray | None, limit: np.ndarray,
+                 rng: np.random.Generator) -> GlobalChain:
+    """The chain of steps 1–4 (module text) for pose rows ``rows`` (K, R, 3, 4), the greedy
+    answers ``Qg`` (K, n) and where they ``reached``, per-joint step limits ``limit`` (n,)."""
+    K, n = Qg.shape
+    r = n - (6 if use_rot else 3)
+    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, rows, use_rot, tol)
+    steps = np.abs(np.diff(Qg[reached], axis=0)).max(axis=1) if reached.sum() > 1 else None
+    median = float(np.median(steps)) if steps is not None and steps.size else 1e-2
+    median = max(median, 1e-4)
+    seeds, first, pulls = [], [], []
+    for frac in PULL_AT:  # tracks that keep away from the limits, from the greedy answers
+        k = _layer(frac, K)
+        if not reached[k]:
+            continue
+        seeds.append(np.repeat(Qg[k][None], len(PULLS), axis=0))
+        first.append(np.full(len(PULLS), k))
+        pulls.append(np.array(PULLS) * median)
+    for frac, count, step in FANS:
+        k = _layer(frac, K)
+        if not reached[k] or r <= 0:
+            continue
+        dirs = _directions(rng, 2, r)
+        out, ok = _samples(chain, rows, use_rot, tol, [k] * len(dirs),
+                           np.repeat(Qg[k][None], len(dirs), axis=0), dirs, step, count)
+        seeds.append(out[ok])
+        first.append(np.full(int(ok.sum()), k))
+        pulls.append(np.full(int(ok.sum()), FAN_PULL * median))
+    for frac, count in RANDOM_SEEDS:
+        seeds.append(chain.random_q(rng, count))
+        first.append(np.full(count, _layer(frac, K)))
+        pulls.append(np.full(count, FAN_PULL * median))
+    S = np.ascontiguousarray(np.vstack(seeds))
+    tracks = np.zeros((S.shape[0], K, n))
+    ok_t = np.zeros((S.shape[0], K), dtype=np.bool_)
+    pc.follow(*args, S, np.concatenate(first).astype(np.int64), np.concatenate(pulls), tracks,
+              ok_t)
+    C = np.ascontiguousarray(np.concatenate([Qg[None], tracks]).transpose(1, 0, 2))
+    valid = np.ascontiguousarray(np.concatenate([reached[None], ok_t]).T)
+    C[~valid] = 0.0  # NaN rows of the greedy pass: never read, kept finite
+    start = np.zeros(n) if q0 is None else q0
+    pick = np.zeros(K, dtype=np.int64)
+    count_v, _ = best_chain(C, valid, limit, start, q0 is not None, pick)
+    got = pick >= 0
+    Q = Qg.copy()
+    Q[got] = C[np.flatnonzero(got), pick[got]]
+    candidates = int(valid.sum())
+    layers = np.flatnonzero(got)
+    for factor in LOCAL_STEPS if r > 0 and layers.size else ():
+        dirs = _directions(rng, 2 * layers.size, r, pairs=True)
+        out, ok = _samples(chain, rows, use_rot, tol, np.repeat(layers, 2),
+                           np.repeat(Q[layers], 2, axis=0), dirs, factor * median,
+                           LOCAL_SAMPLES)
+        C2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES, n))
+        V2 = np.zeros((K, 1 + 2 * LOCAL_SAMPLES), dtype=np.bool_)
+        C2[layers, 0], V2[layers, 0] = Q[layers], True
+        C2[layers, 1:] = out.reshape(layers.size, 2 * LOCAL_SAMPLES, n)
+        V2[layers, 1:] = ok.reshape(layers.size, 2 * LOCAL_SAMPLES)
+        count_v, _ = best_chain(C2, V2, limit, start, q0 is not None, pick)
+        Q[layers] = C2[layers, pick[layers]]
+        candidates += int(V2[:, 1:].sum())
+    if q0 is not None and layers.size == K:
+        merged = np.zeros((K, n))
+        ok_m = np.zeros(K, dtype=np.bool_)
+        joined = pc.merge(*args, np.ascontiguousarray(q0), np.ascontiguousarray(Q),
+                          MERGE_CAP * median, merged, ok_m)
+        if joined < K:
+            Q[:joined] = merged[:joined]
+    return GlobalChain(q=Q, reached=got | reached, reconfigurations=int(count_v),
+                       candidates=candidates, tracks=int(S.shape[0]))
