@@ -84,6 +84,7 @@ nav:
           - eosma.ik: api/ik.md
           - eosma.goals: api/goals.md
           - Kinematics: api/kinematics.md
+          - Collisions: api/collision.md
           - Optimizers: api/optim.md
       - Command line: cli.md
   - Changelog: changelog.md

@@ -3,15 +3,16 @@ every kernel a numba dispatcher, in every module that names it, with numba's own
 uint64 and objmode; a kernel held from before still works, also inside a user's kernel; an
 inner helper compiles without Python entries yet is safe to call from Python."""
 
+import os
 import subprocess
 import sys
 
 import pytest
 
 
-def _run(code: str) -> str:
+def _run(code: str, env: dict[str, str] | None = None) -> str:
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          check=True).stdout.strip()
+                          check=True, env=env).stdout.strip()
 
 
 def test_import_loads_no_numba_and_kernels_wait():
@@ -176,10 +177,12 @@ def test_eosmas_own_python_code_never_calls_an_inner_helper():
 
 
 @pytest.mark.slow
-def test_the_goal_solver_compiles_once_for_single_solves_batches_and_paths():
+def test_the_goal_solver_compiles_once_for_single_solves_batches_and_paths(tmp_path):
     """A single goal solve, a batch and a path share one compile of each goal kernel: every
     goal table reaches them read-only (a path's too, its Displacement rows written through a
-    second view), and constants do not specialize them."""
+    second view), and constants do not specialize them. In an empty cache folder of its own:
+    a kernel loaded from the disk cache never compiles the kernels it calls, so their
+    signatures would not be counted."""
     code = """if True:
         import numpy as np
         from eosma import get_robot, goals, solve_ik, solve_ik_batch, solve_path
@@ -200,4 +203,5 @@ def test_the_goal_solver_compiles_once_for_single_solves_batches_and_paths():
                    goal_lm.converge_goals, table.constraint_rows, table.cost_terms)
         print(*(len(k.signatures) for k in kernels))
     """
-    assert _run(code) == "1 1 1 1 1 1"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    assert _run(code, env) == "1 1 1 1 1 1"

@@ -260,13 +260,14 @@ def test_unknown_robots_and_methods_are_clear_errors(name):
 
 
 def test_a_path_without_q0_and_a_target_1e200_m_away_are_clear():
-    """Two cases the fuzzing found: q0=None raised IndexError from inside solve_path, and a
-    distance whose squares overflow warned and was reported as inf (such a target is now
-    refused, by its distance, without a warning)."""
+    """Two cases the fuzzing found: q0=None raised IndexError from inside solve_path (it now
+    chooses the start: every pose solved), and a distance whose squares overflow warned and
+    was reported as inf (such a target is now refused, by its distance, without a warning)."""
     chain = get_robot("panda")
     poses = chain.fk(chain.random_q(np.random.default_rng(0), 3))
-    with pytest.raises(ValueError, match="q0 must be the 7 joint angles"):
-        solve_path(chain, poses, q0=None)
+    path = solve_path(chain, poses, q0=None)
+    assert path.q.shape == (3, 7) and path.success.all()
+    assert np.allclose(chain.fk(path.q)[:, :3, 3], poses[:, :3, 3], atol=1e-9)
     far = poses[0].copy()
     far[0, 3] = 1e200
     with warnings.catch_warnings():

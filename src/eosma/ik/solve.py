@@ -114,9 +114,11 @@ def solve_path(robot: str | Chain, poses=None, *, q0=None, method: str = DEFAULT
     entry. With ``dt`` the result has time stamps, velocities and accelerations.
 
     ``goals`` (:mod:`eosma.goals`): one list for every pose or one per pose, as in
-    :func:`solve_ik_batch`; each pose's answer is then the solution of its goals closest to
-    the previous answer that the null-space walk reaches (:mod:`eosma.ik.goal_path`), so a
-    free roll, a box or a cone is used to stay near the previous joints (no smoothing pass).
+    :func:`solve_ik_batch`. Position + ``Axis`` waypoints (the roll free, the welding case) go
+    through the global stage as full poses of the chain with a virtual roll joint
+    (:mod:`eosma.ik.path_roll`), so the roll is used to stay continuous; other goals: each
+    pose's answer is the solution of its goals closest to the previous answer that the
+    null-space walk reaches (:mod:`eosma.ik.goal_path`; no smoothing pass).
     """
     return solve_many(get_ik_method(method), "path", get_robot(robot), poses,
                       defaults=_DEFAULTS, q0=q0, tol=tol,
