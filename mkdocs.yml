@@ -71,6 +71,7 @@ nav:
       - Methods and how to choose: guide/methods.md
       - Batches and paths: guide/batches-paths.md
       - Goals: guide/goals.md
+      - Collisions: guide/collisions.md
       - The paper's study: guide/paper-study.md
       - Studies on Dask: guide/dask.md
       - Reproducibility: guide/reproducibility.md
