@@ -26,8 +26,9 @@ ALLOWED = {
     "bench": {"kinematics", "objectives", "optim", "ik", "root"},  # root: __version__
     "warmup": {"kinematics", "objectives", "optim", "ik"},
     "precompile": {"kinematics", "objectives", "optim", "ik", "root"},  # root: CACHE_FOLDER
+    "view": {"kinematics", "collision", "ik", "goals"},  # the browser viewer (viser)
     "cli": {"kinematics", "collision", "objectives", "optim", "ik", "trajectory", "bench",
-            "warmup", "precompile", "goals", "root"},
+            "warmup", "precompile", "goals", "view", "root"},
     "goals": {"objectives"},  # eosma.goals: the goal kinds, for users
     "root": {"kinematics", "collision", "objectives", "optim", "ik", "goals"},
     "__main__": {"cli"},  # python -m eosma: the command line

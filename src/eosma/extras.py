@@ -1,13 +1,13 @@
 """Optional parts of eosma and the extras that install them: figures need matplotlib
 (``pip install 'eosma[plot]'``), Dask clusters need distributed (``'eosma[dask]'``), URDF files
-need yourdfpy (``'eosma[urdf]'``). Solving, the study runner on local cores and every table
-need none of them."""
+need yourdfpy (``'eosma[urdf]'``), the browser viewer needs viser (``'eosma[view]'``). Solving,
+the study runner on local cores and every table need none of them."""
 
 from __future__ import annotations
 
 import importlib.util
 
-EXTRA_OF = {"matplotlib": "plot", "distributed": "dask", "yourdfpy": "urdf"}
+EXTRA_OF = {"matplotlib": "plot", "distributed": "dask", "yourdfpy": "urdf", "viser": "view"}
 
 
 class MissingExtraError(ImportError):

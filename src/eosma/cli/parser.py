@@ -19,6 +19,7 @@ from eosma.cli.motion import (
 )
 from eosma.cli.pareto import cmd_pareto
 from eosma.cli.solve import cmd_fk, cmd_robots, cmd_solve
+from eosma.cli.view import add_view_parser
 from eosma.ik.methods import DEFAULT
 
 MAX_FAILURES = 10**6  # as the solvers' own domain of max_failures
@@ -63,7 +64,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for add in (add_robots_parser, add_fk_parser, add_check_parser, add_solve_parser,
                 add_pareto_parser, add_simulate_parser, add_path_parser, add_warmup_parser,
-                add_demo_parser):
+                add_demo_parser, add_view_parser):
         add(sub)
 
     from eosma.cli.bench import add_bench_commands
