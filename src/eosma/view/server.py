@@ -8,7 +8,9 @@ methods below (the panels' callbacks call them too), so tests drive the viewer f
 
 from __future__ import annotations
 
+import contextlib
 import socket
+import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
@@ -106,7 +108,8 @@ class Viewer:
         self.state = ViewerState(robot, q=q, target=target, scene=scene, path=path)
         self.lock = threading.RLock()
         self.port = free_port(host, port)
-        self.server = viser.ViserServer(host=host, port=self.port, verbose=False)
+        with contextlib.redirect_stdout(sys.stderr):  # viser's banner: stdout is the caller's
+            self.server = viser.ViserServer(host=host, port=self.port, verbose=False)
         self.url = f"http://{host}:{self.port}"
         self.solves = 0  # solves of gizmo moves done (the panel's rate counts them)
         self._setup_scene(shadows)
@@ -253,4 +256,5 @@ class Viewer:
     def stop(self) -> None:
         self.panels.stop()
         self.worker.stop()
-        self.server.stop()
+        with contextlib.redirect_stdout(sys.stderr):
+            self.server.stop()
