@@ -142,8 +142,8 @@ class Viewer:
         reach = max(self.state.chain.reach, 0.4)
         cam = self.server.initial_camera
         cam.fov = CAMERA_FOV
-        cam.look_at = (0.0, 0.0, 0.4 * reach)
-        cam.position = (1.6 * reach, 1.6 * reach, 1.2 * reach)
+        cam.look_at = (0.0, 0.0, 0.35 * reach)
+        cam.position = (1.1 * reach, 1.1 * reach, 0.9 * reach)
 
     def _draw_path(self) -> None:
         path = self.state.path
