@@ -83,6 +83,7 @@ nav:
           - eosma: api/eosma.md
           - eosma.ik: api/ik.md
           - eosma.goals: api/goals.md
+          - eosma.view: api/view.md
           - Kinematics: api/kinematics.md
           - Optimizers: api/optim.md
       - Command line: cli.md
