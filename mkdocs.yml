@@ -84,6 +84,7 @@ nav:
           - eosma: api/eosma.md
           - eosma.ik: api/ik.md
           - eosma.goals: api/goals.md
+          - eosma.view: api/view.md
           - Kinematics: api/kinematics.md
           - Collisions: api/collision.md
           - Optimizers: api/optim.md
