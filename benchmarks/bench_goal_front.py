@@ -51,7 +51,7 @@ def non_dominated(M: np.ndarray, D: np.ndarray) -> int:
     """How many of the points (maximise M, minimise D) no other point dominates."""
     count = 0
     for i in range(len(M)):
-        better = (M >= M[i]) & (D <= D[i]) & ((M > M[i]) | (D < D[i]))
+        better = (M[i] <= M) & (D[i] >= D) & ((M[i] < M) | (D[i] > D))
         count += not better.any()
     return count
 
