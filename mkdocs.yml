@@ -72,6 +72,7 @@ nav:
       - Batches and paths: guide/batches-paths.md
       - Goals: guide/goals.md
       - Collisions: guide/collisions.md
+      - The viewer: guide/viewer.md
       - The paper's study: guide/paper-study.md
       - Studies on Dask: guide/dask.md
       - Reproducibility: guide/reproducibility.md
