@@ -162,6 +162,7 @@ def test_a_path_csv_of_eosma_path_plays_back(tmp_path, capsys):
         status = st.set_path_index(i)
         k = min(max(i, 0), 11)
         assert st.path_index == k and status.success
+        assert status.text() == f"path pose {k}"  # a recorded answer: no NaN errors shown
         np.testing.assert_allclose(st.q, data.q[k])
         np.testing.assert_allclose(st.target, chain.fk(data.q[k]))
     assert read_path_csv(out / "path.csv", get_robot("panda")).reconfigurations == ()

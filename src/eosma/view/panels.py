@@ -110,8 +110,9 @@ class Panels:
         self._solves.append((now, v.solves))
         done = self._solves[-1][1] - self._solves[0][1]
         span = now - self._solves[0][0]
-        self.rate.content = (f"{v.solves} solves; {done / span:.0f} a second while dragging"
-                             if span > 0 and done else f"{v.solves} solves")
+        count = f"{v.solves} solve{'' if v.solves == 1 else 's'}"
+        self.rate.content = (f"{count}; {done / span:.0f} a second while dragging"
+                             if span > 0 and done else count)
         self._syncing = True
         try:
             for s, value in zip(self.sliders, st.q, strict=True):

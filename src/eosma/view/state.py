@@ -53,6 +53,9 @@ class Status:
     def text(self) -> str:
         if self.source in ("joints", "start"):
             return "forward kinematics: the target is the tool pose"
+        if self.source == "path":  # a recorded answer: its pose, no solve of its own
+            return (f"path {self.reason}" if self.success
+                    else f"path: {self.reason} (the arm stays where it was)")
         head = "reached" if self.success else "NOT REACHED"
         errs = f"position error {self.position_error:.2e} m"
         if np.isfinite(self.rotation_error):
