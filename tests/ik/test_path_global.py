@@ -143,3 +143,23 @@ def test_dt_and_the_urdf_velocity_limits_give_per_joint_step_limits(tmp_path):
     with pytest.raises(ValueError, match="velocity limits"):
         Chain(name="x", frames=arm.frames, joint_types=arm.joint_types, lower=arm.lower,
               upper=arm.upper, velocity=np.zeros(7))
+
+
+def test_kinks_are_the_largest_steps_over_the_factor_apart_and_capped():
+    """_kinks picks the poses after the largest steps over KINK_FACTOR × the median step, at
+    most KINK_MAX, none within 2 × KINK_BACK poses of a larger one; poses not reached are
+    left out of the steps."""
+    from eosma.ik import path_global as pg
+
+    rng = np.random.default_rng(5)
+    K, n = 400, 7
+    Q = np.cumsum(rng.uniform(-0.01, 0.01, (K, n)), axis=0)
+    jumps = {50: 0.5, 53: 0.9, 200: 0.3, 300: 0.2, 350: 0.25, 120: 0.4}
+    for k, size in jumps.items():
+        Q[k:, 0] += size
+    got = np.ones(K, dtype=bool)
+    kinks = pg._kinks(Q, got)
+    assert kinks.tolist() == [53, 120, 200, 350][:pg.KINK_MAX]  # 50 is within 10 of 53
+    assert pg._kinks(Q * 0, got).size == 0  # no step over the factor
+    got[200] = False  # the step into pose 201 is then from pose 199: still one kink
+    assert pg._kinks(Q, got).tolist() == [53, 120, 201, 350][:pg.KINK_MAX]

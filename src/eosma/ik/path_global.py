@@ -16,11 +16,19 @@ the whole path, for a path on which the greedy pass jumps.
 2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
    reconfigurations (a joint step over its limit), then least squared joint motion. With a
    start q0 the first step is from q0.
-3. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
+3. **Kinks repaired**: where the chosen chain still has a step over ``KINK_FACTOR`` × its
+   median step (at most ``KINK_MAX`` of the largest), ``KINK_SEEDS`` seeds drawn round the
+   chain ``KINK_BACK`` poses before it are tracked too and the dynamic program runs again
+   (:func:`_repair_kinks`): at a crossing of a singularity every track may go on along the
+   other branch. Measured on 1000-pose sine paths (benchmarks/bench_pathwise.py's curves):
+   iiwa14 paths with a step over twice the curve's own 7 → 5 of 16 and 5 → 3 of 12 (steps
+   over 7° 2 → 2, 10 → 7), Panda, paper7dof and xArm7 unchanged (1, 0, 1 of 12, 10, 12);
+   25–60 % more time where the global stage runs.
+4. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
    chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
    apart) join it as candidates and the dynamic program runs again, so the chain can drift
    along the self-motion where no track does.
-4. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
+5. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
    by a track that walks towards it in the null space, ``MERGE_CAP`` × the median step per pose
    (:func:`~eosma.ik.path_candidates.merge`).
 
@@ -47,6 +55,11 @@ FAN_PULL = 0.0
 LOCAL_STEPS = (8.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
 LOCAL_SAMPLES = 3
 MERGE_CAP = 1.5
+KINK_SEEDS = 8  # seeds near the chain a few poses before each of its largest kinks
+KINK_MAX = 4  # kinks repaired at most
+KINK_FACTOR = 3.0  # a kink: a step over this × the chain's median step
+KINK_BACK = 5  # poses before the kink where its seeds are placed
+KINK_SPREAD = 0.5  # rad: the seeds' normal spread round the chain's joints there
 
 
 @dataclass
@@ -94,7 +107,7 @@ def _samples(chain: Chain, rows, use_rot, tol, layers, starts, dirs, step, count
 def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: np.ndarray,
                  reached: np.ndarray, q0: np.ndarray | None, limit: np.ndarray,
                  rng: np.random.Generator) -> GlobalChain:
-    """The chain of steps 1–4 (module text) for pose rows ``rows`` (K, R, 3, 4), the greedy
+    """The chain of steps 1–5 (module text) for pose rows ``rows`` (K, R, 3, 4), the greedy
     answers ``Qg`` (K, n) and where they ``reached``, per-joint step limits ``limit`` (n,)."""
     K, n = Qg.shape
     r = n - (6 if use_rot else 3)
@@ -138,6 +151,9 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     got = pick >= 0
     Q = Qg.copy()
     Q[got] = C[np.flatnonzero(got), pick[got]]
+    if KINK_SEEDS:
+        C, valid, Q, got, count_v = _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v,
+                                                  limit, start, q0 is not None, rng)
     candidates = int(valid.sum())
     layers = np.flatnonzero(got)
     for factor in LOCAL_STEPS if r > 0 and layers.size else ():
@@ -162,3 +178,49 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
             Q[:joined] = merged[:joined]
     return GlobalChain(q=Q, reached=got | reached, reconfigurations=int(count_v),
                        candidates=candidates, tracks=int(S.shape[0]))
+
+
+def _kinks(Q: np.ndarray, got: np.ndarray) -> np.ndarray:
+    """The poses (after the step) of the chain's largest steps over ``KINK_FACTOR`` × its
+    median step, at most ``KINK_MAX``, each at least 2 × ``KINK_BACK`` poses from the others."""
+    layers = np.flatnonzero(got)
+    if layers.size < 3:
+        return np.zeros(0, dtype=np.int64)
+    steps = np.abs(np.diff(Q[layers], axis=0)).max(axis=1)
+    cut = KINK_FACTOR * max(float(np.median(steps)), 1e-6)
+    chosen: list[int] = []
+    for i in np.argsort(-steps):
+        if steps[i] <= cut or len(chosen) == KINK_MAX:
+            break
+        k = int(layers[i + 1])
+        if all(abs(k - c) >= 2 * KINK_BACK for c in chosen):
+            chosen.append(k)
+    return np.array(chosen, dtype=np.int64)
+
+
+def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_q0, rng):
+    """Tracks of ``KINK_SEEDS`` seeds drawn round the chain ``KINK_BACK`` poses before each
+    kink (:func:`_kinks`) join the candidates, and the dynamic program runs again: where a
+    path crosses a singularity every track may continue on the other branch, and a seed near
+    the crossing finds the one the path needs."""
+    kinks = _kinks(Q, got)
+    if not kinks.size:
+        return C, valid, Q, got, count_v
+    at = np.repeat(np.maximum(kinks - KINK_BACK, 0), KINK_SEEDS)
+    n = Q.shape[1]
+    seeds = np.clip(Q[at] + rng.normal(0.0, KINK_SPREAD, (at.size, n)), chain.lower,
+                    chain.upper)
+    K = Q.shape[0]
+    tracks = np.zeros((at.size, K, n))
+    ok_t = np.zeros((at.size, K), dtype=np.bool_)
+    pc.follow(*args, np.ascontiguousarray(seeds), at.astype(np.int64), np.zeros(at.size),
+              tracks, ok_t)
+    C = np.ascontiguousarray(np.concatenate([C, tracks.transpose(1, 0, 2)], axis=1))
+    valid = np.ascontiguousarray(np.concatenate([valid, ok_t.T], axis=1))
+    C[~valid] = 0.0
+    pick = np.zeros(K, dtype=np.int64)
+    count_v, _ = best_chain(C, valid, limit, start, has_q0, pick)
+    got = pick >= 0
+    Q = Qg.copy()
+    Q[got] = C[np.flatnonzero(got), pick[got]]
+    return C, valid, Q, got, count_v
