@@ -69,11 +69,13 @@ def _add_row(G, k, sign, body, px, py, pz, nx, ny, nz, F, jtypes):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind, wpose,
-                    wdims, d, G, grad):
+def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind, wpose,
+                   wdims, d, G, idx, band):
     """Signed distances at ``q`` into ``d``: first every (shape ``checked[i]``, obstacle w)
-    pair at ``i·W + w``, then the self ``pairs`` (K, 2); their gradient rows into ``G`` when
-    ``grad``. ``ends`` (S, 6) holds each shape's two ends in its body frame."""
+    pair at ``i·W + w``, then the self ``pairs`` (K, 2). The gradient rows of the pairs
+    closer than ``band`` go, packed in pair order, into ``G`` and their pair indices into
+    ``idx``; returns how many (``band`` = −inf: none, +inf: every pair, ``G``'s rows in pair
+    order). ``ends`` (S, 6) holds each shape's two ends in its body frame."""
     n = jtypes.shape[0]
     S = body.shape[0]
     W = wkind.shape[0]
@@ -86,8 +88,7 @@ def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind
             x, y, z = ends[s, 3 * e], ends[s, 3 * e + 1], ends[s, 3 * e + 2]
             for r in range(3):
                 P[s, 3 * e + r] = Fb[r, 0] * x + Fb[r, 1] * y + Fb[r, 2] * z + Fb[r, 3]
-    if grad:
-        G[:, :] = 0.0
+    count = 0
     C = checked.shape[0]
     loc = np.empty(6)
     for i in range(C):
@@ -105,14 +106,17 @@ def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind
                                                 wdims[w, 2])
             k = i * W + w
             d[k] = dist - radius[s]
-            if grad:
+            if d[k] < band or band == np.inf:
+                idx[count] = k
+                G[count, :] = 0.0
                 nx = T[0, 0] * l0 + T[0, 1] * l1 + T[0, 2] * l2
                 ny = T[1, 0] * l0 + T[1, 1] * l1 + T[1, 2] * l2
                 nz = T[2, 0] * l0 + T[2, 1] * l1 + T[2, 2] * l2
                 px = P[s, 0] + t * (P[s, 3] - P[s, 0])
                 py = P[s, 1] + t * (P[s, 4] - P[s, 1])
                 pz = P[s, 2] + t * (P[s, 5] - P[s, 2])
-                _add_row(G, k, 1.0, body[s], px, py, pz, nx, ny, nz, F, jtypes)
+                _add_row(G, count, 1.0, body[s], px, py, pz, nx, ny, nz, F, jtypes)
+                count += 1
     for m in range(pairs.shape[0]):
         i, j = pairs[m, 0], pairs[m, 1]
         u, v = segment_segment(P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4], P[i, 5],
@@ -127,10 +131,25 @@ def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind
         g = math.sqrt(dx * dx + dy * dy + dz * dz)
         k = C * W + m
         d[k] = g - radius[i] - radius[j]
-        if grad and g > 0.0:
-            nx, ny, nz = dx / g, dy / g, dz / g
-            _add_row(G, k, 1.0, body[i], pix, piy, piz, nx, ny, nz, F, jtypes)
-            _add_row(G, k, -1.0, body[j], pjx, pjy, pjz, nx, ny, nz, F, jtypes)
+        if d[k] < band or band == np.inf:
+            idx[count] = k
+            G[count, :] = 0.0
+            if g > 0.0:
+                nx, ny, nz = dx / g, dy / g, dz / g
+                _add_row(G, count, 1.0, body[i], pix, piy, piz, nx, ny, nz, F, jtypes)
+                _add_row(G, count, -1.0, body[j], pjx, pjy, pjz, nx, ny, nz, F, jtypes)
+            count += 1
+    return count
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def scene_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind, wpose,
+                    wdims, d, G, grad):
+    """Signed distances at ``q`` into ``d`` in :func:`band_distances`' order, and every
+    pair's gradient row into ``G`` when ``grad``."""
+    idx = np.empty(d.shape[0] if grad else 0, dtype=np.int64)
+    band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind, wpose, wdims,
+                   d, G, idx, np.inf if grad else -np.inf)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

@@ -13,14 +13,51 @@ in metres; ``gradient`` rows are d(distance)/dq.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from eosma.collision import _kernels
 from eosma.collision.model import RobotGeometry
 from eosma.collision.scene import Scene
-from eosma.collision.urdf import geometry_of
 from eosma.kinematics.chain import Chain
+
+
+class CollisionArrays(NamedTuple):
+    """A :class:`CollisionModel` as compiled code takes it, one record (read-only arrays):
+    the shapes' bodies (S,), ends (S, 6) and radii (S,), the shapes checked against the
+    world (C,), the self pairs (K, 2) and the obstacles' kinds (W,), poses (W, 3, 4) and
+    sizes (W, 3). Its pairs are :meth:`CollisionModel.distances`' (C·W + K)."""
+
+    body: np.ndarray
+    ends: np.ndarray
+    radius: np.ndarray
+    checked: np.ndarray
+    pairs: np.ndarray
+    kind: np.ndarray
+    pose: np.ndarray
+    dims: np.ndarray
+
+
+def _frozen(a: np.ndarray, dtype) -> np.ndarray:
+    out = np.array(a, dtype=dtype, order="C", copy=True)
+    out.setflags(write=False)
+    return out
+
+
+def pack(body, ends, radius, checked, pairs, kind, pose, dims) -> CollisionArrays:
+    """A :class:`CollisionArrays` of read-only copies (the one type every goal kernel
+    compiles for)."""
+    return CollisionArrays(_frozen(body, np.int64), _frozen(ends, float).reshape(-1, 6),
+                           _frozen(radius, float), _frozen(checked, np.int64),
+                           _frozen(pairs, np.int64).reshape(-1, 2),
+                           _frozen(kind, np.int64), _frozen(pose, float).reshape(-1, 3, 4),
+                           _frozen(dims, float).reshape(-1, 3))
+
+
+NO_COLLISION = pack(np.zeros(0), np.zeros((0, 6)), np.zeros(0), np.zeros(0),
+                    np.zeros((0, 2)), np.zeros(0), np.zeros((0, 3, 4)), np.zeros((0, 3)))
+"""No shapes and no pairs: what the goal kernels take without a Clearance goal."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,6 +99,8 @@ class CollisionModel:
         if scene is not None and not isinstance(scene, Scene):
             raise TypeError(f"scene must be an eosma.Scene (or None), got "
                             f"{type(scene).__name__}; read a file with Scene.from_yaml(path)")
+        from eosma.collision.urdf import geometry_of  # the URDF readers on first need
+
         geo = geometry if geometry is not None else geometry_of(chain)
         if int(geo.body.max(initial=0)) > chain.dof:
             raise ValueError(f"the geometry has shapes on body {int(geo.body.max())}, but "
@@ -88,6 +127,11 @@ class CollisionModel:
     @property
     def n_pairs(self) -> int:
         return len(self.labels)
+
+    def arrays(self) -> CollisionArrays:
+        """This model as one record for compiled code."""
+        return pack(self.geometry.body, self.ends, self.geometry.radius, self.checked,
+                    self.pairs_self, self.kind, self.pose, self.dims)
 
     def distances(self, q: np.ndarray, *, gradient: bool = False) -> DistanceReport:
         """The signed distances at ``q`` (n,), and their gradient rows when asked."""

@@ -31,9 +31,37 @@ from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_pose_rows
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
+from eosma.objectives.goals.clearance import Clearance, clearance_of
 from eosma.objectives.goals.layout import KIND, P0, POSE, POSITION, POSTURE, VEC, WEIGHT, width
 
 BATCH_CHUNK = 4096
+
+
+def shared_clearance(chain: Chain, goals):
+    """(the collision record, the Clearance or None, its column) of one goal list or of
+    per-row lists, which must share one Clearance object (its shapes and obstacles travel
+    beside the tables, once for all rows)."""
+    per_row = _rows_of(goals)
+    rows = per_row if per_row is not None else [kinds.check_goals(() if goals is None
+                                                                  else goals)]
+    found = {id(c): c for r in rows for c in [clearance_of(r)] if c is not None}
+    if len(found) > 1:
+        raise ValueError("per-row goals must share one Clearance object (one scene for the "
+                         "whole batch)")
+    goal = next(iter(found.values()), None)
+    if goal is None:
+        return kinds.NO_COLLISION, None, -1
+    k = next(i for i, g in enumerate(rows[0]) if isinstance(g, Clearance))
+    return goal.arrays(chain), goal, k
+
+
+def clearance_report(chain: Chain, goal, column: int, E: np.ndarray, S: np.ndarray):
+    """Each row's (min_distance, closest pair) from the solver's E and S, or (None, None)."""
+    if goal is None:
+        return None, None
+    labels = goal.model(chain).labels
+    closest = [labels[int(c)] if 0 <= c < len(labels) else None for c in S[:, gs.CLOSEST]]
+    return E[:, column, 1].copy(), closest
 
 
 def _rows_of(goals) -> list[tuple[kinds.Goal, ...]] | None:
@@ -118,6 +146,8 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
     m_rows = None if targets is None else len(as_pose_rows(targets)[0])
     Q_ref = joint_rows(chain, q_ref, "q_ref", m_rows) if q_ref is not None else None
     table, labels, bad, cost = tables(chain, targets, goals, mode, Q_ref)
+    coll, clear, column = shared_clearance(chain, goals)
+    column += 1 if targets is not None else 0
     m = table.shape[0]
     X0 = joint_rows(chain, x0 if x0 is not None else q_ref, "x0", m)
     root, seed_value = root_words(seed)
@@ -131,7 +161,7 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
     for start in range(0, m, BATCH_CHUNK):
         part = slice(start, min(start + BATCH_CHUNK, m))
         x0_part = X0[part] if X0.shape[0] > 1 else X0
-        gs.solve_goals_many(*args, table[part], tol, x0_part, named(chain), root, start,
+        gs.solve_goals_many(*args, table[part], coll, tol, x0_part, named(chain), root, start,
                             _budget(starts, exact, 0, DESCENDED), Q[part], S[part], E[part])
         if on_progress is not None:
             on_progress(part.stop, m)
@@ -141,10 +171,11 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
                                 (reached if has_costs else ~ok_target, COST_GLOBAL_STARTS)):
         pending = np.flatnonzero(rows & ok_target)
         if pending.size and global_starts:
-            gs.solve_goals_pending(*args, table, tol, root, 0,
+            gs.solve_goals_pending(*args, table, coll, tol, root, 0,
                                    _budget(starts, exact, global_starts, DESCENDED), pending,
                                    Q, S, E)
-    values = np.where(np.array(cost)[None, :], E[:, :, 0], E.max(axis=2))
+    first = np.array(cost) | (np.arange(len(labels)) == column)  # a Clearance's: its error
+    values = np.where(first[None, :], E[:, :, 0], E.max(axis=2))
     holds = (values <= tol) | np.array(cost)[None, :]
     success = holds.all(axis=1) & (S[:, WITHIN] == 1.0) & ok_target
     Q[~ok_target] = np.nan
@@ -160,6 +191,7 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
             reasons.append(f"{labels[k]} error {values[i, k]:.3g} not within {tol:g} after "
                            f"{int(S[i, gs.ATTEMPTS])} attempts")
     kinds_of = [_FROM.get(int(s), "") for s in S[:, STATUS]]
+    dmin, closest = clearance_report(chain, clear, column, E, S)
     position = [k for k, lab in enumerate(labels) if lab in ("Pose", "Position")]
     return IKBatchResult(
         q=Q, success=success, reason=reasons,
@@ -169,4 +201,4 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
         found_from=kinds_of, time_s=time.perf_counter() - t0, mode="goals", seed=seed_value,
         settings={"method": "EOSMA-LM", "mode": "goals", "tol": tol, "max_failures": starts,
                   "exact_solutions": exact, "goals": labels},
-        goals=labels, goal_values=values)
+        goals=labels, goal_values=values, min_distance=dmin, closest=closest)

@@ -9,8 +9,10 @@ import numpy as np
 
 from eosma._jit import njit
 from eosma._loops import copy_vec
+from eosma.ik.goal_clear import MAX_ACTIVE, project
 from eosma.kinematics._kernels import REVOLUTE, fk_jacobian
-from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN
+from eosma.objectives.goals.clearance import BAND, clearance_index, clearance_state
+from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, P0
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
 
@@ -18,6 +20,7 @@ _LAMBDA0 = 1e-2
 _LAMBDA_MAX = 1e6
 _STEP0, _STEP_MAX, _STEP_MIN = 0.1, 0.5, 1e-9  # descent steps, rad
 _CORRECTION_STEPS = 20
+_LAMBDA_MIN_CLEAR = 1e-5  # λ's floor with a Clearance: H⁻¹ moves the active rows (goal_clear)
 
 
 @njit(cache=True, error_model="numpy", inner=True)
@@ -45,11 +48,15 @@ def _normal_step(Je, e, m, lam2, free, N, dq):
 
 
 @njit(cache=True, error_model="numpy")
-def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
+def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, errors):
     """Projected LM from q (in place, inside [lb, ub]) until every constraint of ``table``
     holds to ``tol``; a joint at a limit that the step pushes outwards is frozen for that
-    step, as in :func:`eosma.ik.lm_kernels.converge`. Returns (largest error, steps), with
-    each goal's errors in ``errors`` (G, 2)."""
+    step, as in :func:`eosma.ik.lm_kernels.converge`. With a Clearance (its shapes and
+    obstacles in ``coll``) each step is moved onto the near pairs' linearised rows
+    (:func:`eosma.ik.goal_clear.project`) and a trial is kept while clearance is violated
+    when it lowers the violation, after that when it keeps it within ``tol`` and lowers
+    the pose rows' cost. Returns (largest error, steps), with each goal's errors in
+    ``errors`` (G, 2; a Clearance's: its violation and d_min)."""
     n = q.shape[0]
     T = np.empty((3, 4))
     J = np.empty((6, n))
@@ -61,6 +68,19 @@ def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
     dq = np.empty(n)
     N = np.empty((n, n))
     free = np.ones(n, dtype=np.bool_)
+    kc = clearance_index(table)
+    P = coll.checked.shape[0] * coll.kind.shape[0] + coll.pairs.shape[0] if kc >= 0 else 0
+    d, d_new = np.empty(P), np.empty(P)
+    G, G_new = np.empty((P, n)), np.empty((P, n))
+    idx, idx_new = np.empty(P, dtype=np.int64), np.empty(P, dtype=np.int64)
+    Hg, M = np.empty((MAX_ACTIVE, n)), np.empty((MAX_ACTIVE, MAX_ACTIVE))
+    y, act = np.empty(MAX_ACTIVE), np.empty(MAX_ACTIVE, dtype=np.int64)
+    margin = table[kc, P0] if kc >= 0 else 0.0
+    viol, dmin, count = 0.0, np.inf, 0
+    viol_new, dmin_new, count_new = 0.0, np.inf, 0
+    if kc >= 0:
+        dmin, _, count = clearance_state(frames, jtypes, q, coll, margin + BAND, d, G, idx)
+        viol = max(0.0, margin - dmin)
     fk_jacobian(frames, jtypes, q, T, J)
     worst = constraint_rows(table, T, J, e, Je, errors)
     cost = 0.0
@@ -68,7 +88,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
         cost += e[r] * e[r]
     lam = _LAMBDA0
     it = 0
-    while it < max_iter and not worst <= tol:
+    while it < max_iter and not (worst <= tol and viol <= tol):
         it += 1
         for j in range(n):
             free[j] = True
@@ -81,6 +101,9 @@ def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
                 blocked = True
         if blocked and not _normal_step(Je, e, m, lam * lam, free, N, dq):
             break
+        if count > 0:
+            project(dq, N, free, G, d, idx, count, margin + 0.5 * BAND, 1.0 / (1.0 + lam),
+                    Hg, M, y, act)
         for j in range(n):
             q_new[j] = min(max(q[j] + dq[j], lb[j]), ub[j])
         fk_jacobian(frames, jtypes, q_new, T, J)
@@ -88,25 +111,39 @@ def converge_goals(frames, jtypes, q, lb, ub, table, m, tol, max_iter, errors):
         cost_new = 0.0
         for r in range(m):
             cost_new += e_new[r] * e_new[r]
-        if cost_new < cost:
+        if kc >= 0:
+            dmin_new, _, count_new = clearance_state(frames, jtypes, q_new, coll,
+                                                     margin + BAND, d_new, G_new, idx_new)
+            viol_new = max(0.0, margin - dmin_new)
+            keep = viol_new < viol if viol > tol else viol_new <= tol and cost_new < cost
+        else:
+            keep = cost_new < cost
+        if keep:
             copy_vec(q, q_new)
             for r in range(m):
                 e[r] = e_new[r]
                 for j in range(n):
                     Je[r, j] = Je_new[r, j]
             worst, cost = worst_new, cost_new
-            lam = max(lam / 3.0, 1e-12)
+            lam = max(lam / 3.0, 1e-12 if kc < 0 else _LAMBDA_MIN_CLEAR)
+            if kc >= 0:
+                d, d_new, G, G_new, idx, idx_new = d_new, d, G_new, G, idx_new, idx
+                viol, dmin, count = viol_new, dmin_new, count_new
         else:
             lam *= 4.0
             if lam > _LAMBDA_MAX:
                 break
     fk_jacobian(frames, jtypes, q, T, J)  # errors of q itself (a rejected trial wrote them)
     worst = constraint_rows(table, T, J, e, Je, errors)
+    if kc >= 0:
+        errors[kc, 0], errors[kc, 1] = viol, dmin
+        worst = max(worst, viol)
     return worst, it
 
 
 @njit(cache=True, error_model="numpy")
-def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors, sharpen=True):
+def descend(frames, jtypes, q, lb, ub, table, coll, m, tol, max_steps, errors,
+            sharpen=True):
     """Walk an exact solution q (in place) down the costs of ``table`` while every constraint
     holds to ``tol``: each trial moves ``step`` rad along −(I − J⁺J)·∇c (the cost gradient
     with the constraint rows' part taken out, joints at a limit held), then LM corrects it
@@ -132,17 +169,17 @@ def descend(frames, jtypes, q, lb, ub, table, m, tol, max_steps, errors, sharpen
             levels = 3
     evals = 0
     for level in range(levels):
-        evals += _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, 10.0 ** level,
-                       _STEP0 if level == 0 else 0.01, errors, T, J, e, Je, g, g_trial, x, d,
-                       trial, N)
+        evals += _walk(frames, jtypes, q, lb, ub, table, coll, m, tol, max_steps,
+                       10.0 ** level, _STEP0 if level == 0 else 0.01, errors, T, J, e, Je,
+                       g, g_trial, x, d, trial, N)
     fk_jacobian(frames, jtypes, q, T, J)
     constraint_rows(table, T, J, e, Je, errors)
     return cost_terms(table, q, T, J, lb, ub, g, 0.0), evals
 
 
 @njit(cache=True, error_model="numpy", inner=True)
-def _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, sharpness, step, errors, T, J,
-          e, Je, g, g_trial, x, d, trial, N):
+def _walk(frames, jtypes, q, lb, ub, table, coll, m, tol, max_steps, sharpness, step, errors,
+          T, J, e, Je, g, g_trial, x, d, trial, N):
     """One walk of :func:`descend` at one sharpness; returns its FK evaluations."""
     n = q.shape[0]
     fk_jacobian(frames, jtypes, q, T, J)
@@ -183,7 +220,7 @@ def _walk(frames, jtypes, q, lb, ub, table, m, tol, max_steps, sharpness, step, 
             break
         for j in range(n):
             trial[j] = min(max(q[j] + step * d[j] / norm, lb[j]), ub[j])
-        worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, m, tol,
+        worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, coll, m, tol,
                                    _CORRECTION_STEPS, errors)
         evals += it + 2
         if worst <= tol:

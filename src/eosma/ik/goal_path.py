@@ -17,7 +17,7 @@ import numpy as np
 
 from eosma.ik import goal_solver as gs
 from eosma.ik._solver import FROM_X0, NOT_REACHED, STATUS, WITHIN
-from eosma.ik.goal_batch import tables
+from eosma.ik.goal_batch import clearance_report, shared_clearance, tables
 from eosma.ik.goal_solve import _FROM, GLOBAL_STARTS, _budget
 from eosma.ik.hybrid import _MAX_STEP, NULL_GAIN, _check
 from eosma.ik.path_limits import DEFAULT_RULE, over_limit, step_limits
@@ -44,6 +44,8 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
     count = None if poses is not None else len(goals)
     table, labels, bad, cost = tables(chain, poses, goals, mode,
                                       np.zeros((count or len(np.asarray(poses)), chain.dof)))
+    coll, clear, column = shared_clearance(chain, goals)
+    column += 1 if poses is not None else 0
     writable = table.copy()  # each waypoint's Displacement row is set in the kernel ...
     table = writable.view()
     table.setflags(write=False)  # ... which reads it through this read-only view
@@ -54,9 +56,11 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
     S = np.zeros((k, gs.N_STATS))
     E = np.zeros((k, table.shape[1], 2))
     gs.track_goals(chain.frames, chain.joint_types, chain.lower, chain.upper, table, writable,
-                   tol, start, named(chain), root, _budget(starts, 1, GLOBAL_STARTS, 1), Q, S, E)
+                   coll, tol, start, named(chain), root, _budget(starts, 1, GLOBAL_STARTS, 1),
+                   Q, S, E)
     constraint = ~np.array(cost)
-    values = np.where(constraint[None, :], E.max(axis=2), E[:, :, 0])
+    both = constraint & (np.arange(len(labels)) != column)  # a Clearance's: its error alone
+    values = np.where(both[None, :], E.max(axis=2), E[:, :, 0])
     ok_target = np.array([b is None for b in bad])
     success = (values[:, constraint] <= tol).all(axis=1) & (S[:, WITHIN] == 1.0) & ok_target
     limit, rule = step_limits(chain, dt, max_step)
@@ -83,6 +87,7 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
             reconfigs.append(Reconfiguration(i, moves[i].copy(), why))
             breaks.append(Discontinuity(i, why))
     position = [j for j, lab in enumerate(labels) if lab in ("Pose", "Position")]
+    dmin, closest = clearance_report(chain, clear, column, E, S)
     return PathResult(
         q=Q, success=success,
         position_error=E[:, position, 0].max(axis=1) if position else np.full(k, np.nan),
@@ -91,4 +96,5 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
         seed=seed_value,
         settings={"method": "EOSMA-LM", "mode": "goals", "tol": tol, "max_failures": starts,
                   "max_step": max_step, "dt": dt, "step_limit_rule": rule, "goals": labels},
-        goals=labels[:-1], goal_values=values[:, :-1], reconfigurations=reconfigs).timed(dt)
+        goals=labels[:-1], goal_values=values[:, :-1], reconfigurations=reconfigs,
+        min_distance=dmin, closest=closest).timed(dt)

@@ -52,6 +52,7 @@ from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
+from eosma.objectives.goals.clearance import clearance_of, collision_arrays
 from eosma.objectives.goals.layout import PLACING, TURNING
 
 NAME = "EOSMA-LM"
@@ -135,11 +136,33 @@ def report(goals: tuple[kinds.Goal, ...], values: np.ndarray, tol: float) -> lis
     return out
 
 
+def closest_pair(goals, chain: Chain, values: np.ndarray, closest: float):
+    """(min_distance, closest pair) of the Clearance among ``goals`` from a solver's
+    (G, 2) values and its CLOSEST stat; (None, None) without one."""
+    goal = clearance_of(goals)
+    if goal is None:
+        return None, None
+    k = next(i for i, g in enumerate(goals) if g is goal)
+    labels = goal.model(chain).labels
+    return float(values[k, 1]), labels[int(closest)] if 0 <= closest < len(labels) else None
+
+
+def why_not(value: GoalValue, dmin, pair, attempts: int, tol: float) -> str:
+    """The reason of a failed solve, from its worst goal."""
+    if isinstance(value.goal, kinds.Clearance):
+        where = f" ({pair[0]} – {pair[1]})" if pair else ""
+        return (f"Clearance: smallest distance {dmin:.3g} m{where} below the margin "
+                f"{value.goal.margin:g} m after {attempts} attempts")
+    return (f"{value.goal.label} error {value.value:.3g} not within {tol:g} after "
+            f"{attempts} attempts")
+
+
 def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
           starts: int | None = None, exact: int | None = None) -> IKResult:
     """EOSMA-LM on ``goals`` (and the target's constraint); ``time_s`` is set by the
     caller."""
     listed = goal_list(chain, target, goals, mode, q_ref)
+    coll = collision_arrays(chain, listed)
     starts = STARTS if starts is None else int(_STARTS.check(starts, "max_failures"))
     exact = EXACT_SOLUTIONS if exact is None else int(_EXACT.check(exact, "exact_solutions"))
     table = kinds.goal_table(listed, chain.lower, chain.upper)
@@ -149,8 +172,8 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
     root, seed_value = root_words(seed)
     q, stats = np.empty(chain.dof), np.zeros(gs.N_STATS)
     errors = np.zeros((len(listed), 2))
-    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, m, has_costs,
-            tol)
+    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, coll, m,
+            has_costs, tol)
     t0 = time.perf_counter()
     gs.solve_goals(*args, start[0] if start.shape[0] else start.ravel(), named(chain), root, 0,
                    _budget(starts, exact, 0, DESCENDED), q, stats, errors)
@@ -169,10 +192,10 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         reason = f"every constraint within {tol:g} (from {_FROM[int(stats[STATUS])]})"
         if has_costs:
             reason += f"; the least cost of {found} exact solution{'s' * (found != 1)}"
-    else:
+    dmin, pair = closest_pair(listed, chain, errors, stats[gs.CLOSEST])
+    if not success:
         worst = max((v for v in values if v.holds is False), key=lambda v: v.value)
-        reason = (f"{worst.goal.label} error {worst.value:.3g} not within {tol:g} after "
-                  f"{attempts} attempts")
+        reason = why_not(worst, dmin, pair, attempts, tol)
     pose_errors = [v.errors for v in values if v.goal.kind in PLACING]
     rotation = [v.errors[-1] for v in values if v.goal.kind in TURNING]
     return IKResult(
@@ -187,4 +210,5 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
                   "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,
                   "descent_steps": DESCENT_STEPS, "global_starts": global_starts,
                   "goals": [g.label for g in listed]},
-        found_from=_FROM.get(int(stats[STATUS]), ""), goals=values)
+        found_from=_FROM.get(int(stats[STATUS]), ""), goals=values, min_distance=dmin,
+        closest=pair)

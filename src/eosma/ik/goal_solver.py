@@ -39,15 +39,17 @@ from eosma.ik._solver import (
 from eosma.ik.goal_lm import best_turns, converge_goals, descend
 from eosma.kinematics._kernels import ChainArrays, fk_jacobian
 from eosma.objectives.dispatch import IK_GOALS
-from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, MANIPULABILITY, POSTURE, VEC
+from eosma.objectives.goals.clearance import clearance_index, clearance_state
+from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, MANIPULABILITY, P0, POSTURE, VEC
 from eosma.objectives.goals.table import constraint_rows, cost_terms, goal_values, stacked_rows
 from eosma.optim.eosma import eosma_kernel
 from eosma.optim.rng import rand
 
 # Columns of ``stats`` beyond those of eosma.ik._solver it shares (NFEV, ATTEMPTS, STATUS,
-# WITHIN): the largest constraint error, the total cost, the exact solutions found
-WORST, COST, EXACT = 0, 1, 7
-N_STATS = 9
+# WITHIN): the largest constraint error, the total cost, the exact solutions found, and with
+# a Clearance the pair at the smallest distance (−1: none)
+WORST, COST, EXACT, CLOSEST = 0, 1, 7, 9
+N_STATS = 10
 # Fields of the int64 budget: starts, exact solutions to collect (with costs), LM steps per
 # start descent steps per exact solution, exact solutions walked, then the EOSMA phase: its
 # starts, population, iterations and LM steps after each
@@ -57,10 +59,11 @@ N_BUDGET = 9
 FINALISTS = 2  # walks that go on to the end
 
 @njit(cache=True, error_model="numpy")
-def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, root, index,
-                budget, q_out, stats, errors):
-    """The goals of ``table`` (m stacked constraint rows) for one target into q_out (n,),
-    stats (N_STATS,) and each goal's errors (G, 2); see the module text."""
+def solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, x0, named, root,
+                index, budget, q_out, stats, errors):
+    """The goals of ``table`` (m stacked constraint rows; a Clearance's shapes and
+    obstacles in ``coll``) for one target into q_out (n,), stats (N_STATS,) and each goal's
+    errors (G, 2); see the module text."""
     n = lb.shape[0]
     q = np.empty(n)
     st = np.empty(4, dtype=np.uint64)
@@ -90,8 +93,8 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
                 q[j] = lb[j] + (ub[j] - lb[j]) * rand(st)
             kind = FROM_RANDOM
         clip_vec(q, lb, ub)
-        worst, it = converge_goals(frames, jtypes, q, lb, ub, table, m, tol, budget[B_STEPS],
-                                   errors)
+        worst, it = converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol,
+                                   budget[B_STEPS], errors)
         stats[NFEV] += it + 1
         stats[ATTEMPTS] += 1
         if not worst <= tol:
@@ -112,14 +115,14 @@ def solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, x0, named, roo
         if found == pool.shape[0]:
             break
     if found > 0 and has_costs:
-        status = _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost,
-                            pool_kind, found, q_out, stats, errors)
-    _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+        status = _walk_pool(frames, jtypes, lb, ub, table, coll, m, tol, budget, pool,
+                            pool_cost, pool_kind, found, q_out, stats, errors)
+    _finish(frames, jtypes, lb, ub, table, coll, m, q_out, status, found, stats, errors)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, pool_kind,
-               found, q_out, stats, errors):
+def _walk_pool(frames, jtypes, lb, ub, table, coll, m, tol, budget, pool, pool_cost,
+               pool_kind, found, q_out, stats, errors):
     """The walks of the exact solutions in ``pool``: the ``budget[B_DESCENDED]`` least costly
     walk a quarter of ``budget[B_DESCENT]`` steps each (LimitMargin's stand-in unsharpened:
     they only rank), then the :data:`FINALISTS` best of those walk on for
@@ -131,7 +134,7 @@ def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, p
     c = np.empty(walked)
     for t in range(walked):
         copy_vec(W[t], pool[order[t]])
-        c[t], evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol,
+        c[t], evals = descend(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
                               max(budget[B_DESCENT] // 4, 1), errors, False)
         stats[NFEV] += evals
     best = np.inf
@@ -139,9 +142,10 @@ def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, p
     ranked = stable_argsort(c)
     for u in range(min(walked, FINALISTS)):
         t = ranked[u]
-        cost, evals = descend(frames, jtypes, W[t], lb, ub, table, m, tol, budget[B_DESCENT],
-                              errors, True)
-        stats[NFEV] += evals + _polish(frames, jtypes, W[t], lb, ub, table, m, tol, errors)
+        cost, evals = descend(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
+                              budget[B_DESCENT], errors, True)
+        stats[NFEV] += evals + _polish(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
+                                       errors)
         if cost < best:
             best = cost
             copy_vec(q_out, W[t])
@@ -150,20 +154,21 @@ def _walk_pool(frames, jtypes, lb, ub, table, m, tol, budget, pool, pool_cost, p
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _polish(frames, jtypes, q, lb, ub, table, m, tol, errors):
+def _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors):
     """A walked solution holds to tol but, its last correction stopped at tol, only just: a
     few LM steps towards 1e-3·tol take it well inside, where another FK of the same arm
     (pinocchio's differs from eosma's by ~1e-11) reads it within tol too. Returns the steps
     (q moves by about tol, the cost by less)."""
     trial = q.copy()
-    worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, m, 1e-3 * tol, 10, errors)
+    worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, coll, m, 1e-3 * tol, 10,
+                               errors)
     if worst <= tol:
         copy_vec(q, trial)
     return it
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors):
+def _finish(frames, jtypes, lb, ub, table, coll, m, q_out, status, found, stats, errors):
     """Fill stats and each goal's values (errors, and the costs' values in their own sense:
     :func:`~eosma.objectives.goals.table.goal_values`) for the answer q_out."""
     n = q_out.shape[0]
@@ -176,6 +181,17 @@ def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, error
     stats[WORST] = constraint_rows(table, T, J, e, Je, errors)
     stats[COST] = cost_terms(table, q_out, T, J, lb, ub, g, 0.0)
     goal_values(table, q_out, T, J, lb, ub, errors)
+    stats[CLOSEST] = -1.0
+    kc = clearance_index(table)
+    if kc >= 0:
+        P = coll.checked.shape[0] * coll.kind.shape[0] + coll.pairs.shape[0]
+        d = np.empty(P)
+        dmin, at, _ = clearance_state(frames, jtypes, q_out, coll, -np.inf, d,
+                                      np.empty((0, n)), np.empty(0, dtype=np.int64))
+        errors[kc, 0] = max(0.0, table[kc, P0] - dmin)
+        errors[kc, 1] = dmin
+        stats[WORST] = max(stats[WORST], errors[kc, 0])
+        stats[CLOSEST] = at
     stats[EXACT] = found
     stats[STATUS] = status
     within = True
@@ -185,8 +201,8 @@ def _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, error
 
 
 @njit(cache=True, error_model="numpy")
-def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, index, budget,
-                       q_out, stats, errors):
+def solve_goals_global(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, root, index,
+                       budget, q_out, stats, errors):
     """The EOSMA phase after :func:`solve_goals` (q_out and stats as it left them), compiled
     apart so that a first goal solve compiles no EOSMA: ``budget[B_GLOBAL]`` runs of EOSMA
     (N = ``budget[B_POP]``, ``budget[B_ITERS]`` iterations, the scenario 2 operators of
@@ -197,7 +213,7 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
     costs the first exact run ends it."""
     n = lb.shape[0]
     problem = (np.int64(IK_GOALS), np.int64(1), ChainArrays(frames, jtypes), table, lb, ub,
-               np.int64(0))
+               coll)
     q = np.empty(n)
     st = np.empty(4, dtype=np.uint64)
     T = np.empty((3, 4))
@@ -217,7 +233,7 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
                                       -np.inf, st, _EOSMA_PARAMS)
         copy_vec(q, x)
         clip_vec(q, lb, ub)
-        worst, it = converge_goals(frames, jtypes, q, lb, ub, table, m, tol,
+        worst, it = converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol,
                                    budget[B_LONG_STEPS], errors)
         stats[NFEV] += ev + it + 1
         stats[ATTEMPTS] += 1
@@ -230,9 +246,10 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
         if has_costs:
             fk_jacobian(frames, jtypes, q, T, J)
             best_turns(jtypes, q, lb, ub, table, T, J, g)
-            cost, evals = descend(frames, jtypes, q, lb, ub, table, m, tol, budget[B_DESCENT],
-                                  errors, True)
-            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, m, tol, errors)
+            cost, evals = descend(frames, jtypes, q, lb, ub, table, coll, m, tol,
+                                  budget[B_DESCENT], errors, True)
+            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, coll, m, tol,
+                                           errors)
         if found == 0 or cost < best:
             best = cost
             copy_vec(q_out, q)
@@ -240,7 +257,7 @@ def solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, i
         found += 1
         if not has_costs:
             break
-    _finish(frames, jtypes, lb, ub, table, m, q_out, status, found, stats, errors)
+    _finish(frames, jtypes, lb, ub, table, coll, m, q_out, status, found, stats, errors)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -255,30 +272,30 @@ def _table_shape(table):
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def solve_goals_many(frames, jtypes, lb, ub, tables, tol, X0, named, root, first_index,
+def solve_goals_many(frames, jtypes, lb, ub, tables, coll, tol, X0, named, root, first_index,
                      budget, Q, S, E):
     """:func:`solve_goals` on every table of ``tables`` (M, G, W) over all threads; X0 has 0,
     1 or M rows. Row i draws from streams of its index alone, as one solve does."""
     for i in prange(tables.shape[0]):
         m, has_costs = _table_shape(tables[i])
-        solve_goals(frames, jtypes, lb, ub, tables[i], m, has_costs, tol, _row(X0, i), named,
-                    root, first_index + i, budget, Q[i], S[i], E[i])
+        solve_goals(frames, jtypes, lb, ub, tables[i], coll, m, has_costs, tol, _row(X0, i),
+                    named, root, first_index + i, budget, Q[i], S[i], E[i])
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def solve_goals_pending(frames, jtypes, lb, ub, tables, tol, root, first_index, budget, rows,
-                        Q, S, E):
+def solve_goals_pending(frames, jtypes, lb, ub, tables, coll, tol, root, first_index, budget,
+                        rows, Q, S, E):
     """:func:`solve_goals_global` on the rows ``rows`` (int64) over all threads."""
     for p in prange(rows.shape[0]):
         i = rows[p]
         m, has_costs = _table_shape(tables[i])
-        solve_goals_global(frames, jtypes, lb, ub, tables[i], m, has_costs, tol, root,
+        solve_goals_global(frames, jtypes, lb, ub, tables[i], coll, m, has_costs, tol, root,
                            first_index + i, budget, Q[i], S[i], E[i])
 
 
 @njit(cache=True, error_model="numpy")
-def track_goals(frames, jtypes, lb, ub, tables, writable, tol, q0, named, root, budget, Q, S,
-                E):
+def track_goals(frames, jtypes, lb, ub, tables, writable, coll, tol, q0, named, root, budget,
+                Q, S, E):
     """A path of goal tables (K, G, W) whose last goal is a Displacement, given read-only (as
     every other goal kernel takes them, so that they compile once for all) and as a writable
     view of the same memory: waypoint
@@ -295,10 +312,10 @@ def track_goals(frames, jtypes, lb, ub, tables, writable, tol, q0, named, root, 
         for j in range(n):
             writable[k, last, VEC + j] = prev[j]
         m, has_costs = _table_shape(table)
-        solve_goals(frames, jtypes, lb, ub, table, m, has_costs, tol, prev, named, root, k,
-                    budget, Q[k], S[k], E[k])
+        solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, prev, named, root,
+                    k, budget, Q[k], S[k], E[k])
         if S[k, STATUS] == NOT_REACHED:
-            solve_goals_global(frames, jtypes, lb, ub, table, m, has_costs, tol, root, k,
+            solve_goals_global(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, root, k,
                                budget, Q[k], S[k], E[k])
         if S[k, STATUS] != NOT_REACHED:
             copy_vec(prev, Q[k])

@@ -171,6 +171,20 @@ def _runs(problem, algorithm: str, root, success_threshold: float, max_failures:
             return best, run_fitness, nfev, elapsed
 
 
+def _clearance(chain: Chain, listed, q: np.ndarray, out: np.ndarray):
+    """A Clearance's (violation, d_min) at q into its row of ``out``; (d_min, closest pair),
+    (None, None) without one."""
+    from eosma.objectives.goals.clearance import clearance_of, violation
+
+    goal = clearance_of(listed)
+    if goal is None:
+        return None, None
+    rep = goal.model(chain).distances(q)
+    k = next(i for i, g in enumerate(listed) if g is goal)
+    out[k] = violation(goal.margin, rep.min_distance), rep.min_distance
+    return rep.min_distance, rep.closest
+
+
 def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max_failures,
                  success_threshold, preset, pop_size, max_iter, max_nfev, target_fitness, x0,
                  **params) -> IKResult:
@@ -212,6 +226,7 @@ def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max
     out = np.zeros((len(listed), 2))
     table = goal_table(listed, chain.lower, chain.upper)
     goal_values(table, best.x, T, J, chain.lower, chain.upper, out)
+    dmin, pair = _clearance(chain, listed, best.x, out)
     values = goal_solve.report(listed, out, success_threshold)
     success = best.fun < success_threshold
     reason = ("fitness below the success threshold" if success else
@@ -230,4 +245,4 @@ def _solve_goals(chain: Chain, target, algorithm: str, goals, *, mode, seed, max
                   "success_threshold": success_threshold, "max_failures": max_failures,
                   "max_nfev": max_nfev, "target_fitness": target_fitness,
                   "goals": [g.label for g in listed]},
-        goals=values)
+        goals=values, min_distance=dmin, closest=pair)

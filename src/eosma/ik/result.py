@@ -13,6 +13,10 @@ def _json_float(value: float | None) -> float | None:
     return None if value is None or not np.isfinite(value) else float(value)
 
 
+def _pair(pair: tuple[str, str] | None) -> list[str] | None:
+    return None if pair is None else list(pair)
+
+
 @dataclass
 class IKResult:
     """Outcome of :func:`eosma.solve_ik`.
@@ -49,6 +53,10 @@ class IKResult:
     compiled: bool = True
     # with goals: each goal's value at the answer (eosma.ik.goal_solve.GoalValue), in order
     goals: list[Any] | None = field(default=None, repr=False)
+    # with a Clearance goal: the smallest signed distance (m) and its pair (link, obstacle or
+    # link)
+    min_distance: float | None = None
+    closest: tuple[str, str] | None = None
 
     def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
         """JSON-ready fields (``q`` in ``angle_unit``; errors always in m and rad)."""
@@ -66,6 +74,9 @@ class IKResult:
             "reached_rotation": (None if self.reached_rotation is None
                                  else self.reached_rotation.tolist()),
             **({} if self.goals is None else {"goals": [g.as_dict() for g in self.goals]}),
+            **({} if self.min_distance is None else
+               {"min_distance": _json_float(self.min_distance),
+                "closest": _pair(self.closest)}),
         }
 
 
@@ -92,6 +103,9 @@ class IKBatchResult:
     # value in its own sense)
     goals: list[str] | None = field(default=None, repr=False)
     goal_values: np.ndarray | None = field(default=None, repr=False)
+    # with a Clearance goal: each row's smallest signed distance (M,) m and its pair
+    min_distance: np.ndarray | None = field(default=None, repr=False)
+    closest: list[tuple[str, str] | None] | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return int(self.q.shape[0])
@@ -112,7 +126,10 @@ class IKBatchResult:
                  "found_from": self.found_from[i],
                  **({} if self.goals is None or self.goal_values is None else
                     {"goals": self.goals,
-                     "goal_values": [_json_float(v) for v in self.goal_values[i]]})}
+                     "goal_values": [_json_float(v) for v in self.goal_values[i]]}),
+                 **({} if self.min_distance is None or self.closest is None else
+                    {"min_distance": _json_float(self.min_distance[i]),
+                     "closest": _pair(self.closest[i])})}
                 for i in range(len(self))]
 
 
@@ -155,6 +172,9 @@ class PathResult:
     # with goals: their labels, and (K, G) each pose's values, as IKBatchResult's
     goals: list[str] | None = field(default=None, repr=False)
     goal_values: np.ndarray | None = field(default=None, repr=False)
+    # with a Clearance goal: each pose's smallest signed distance (K,) m and its pair
+    min_distance: np.ndarray | None = field(default=None, repr=False)
+    closest: list[tuple[str, str] | None] | None = field(default=None, repr=False)
     # steps over the step limits (dt × velocity limits, max_step, or 7°), by pose
     reconfigurations: list[Reconfiguration] = field(default_factory=list)
     stage: str = "greedy"  # "greedy" (the greedy pass, smoothed) or "global"

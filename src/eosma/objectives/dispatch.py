@@ -4,11 +4,12 @@ A problem is a plain tuple that numba can type and cache (see :class:`~eosma.obj
 in one of two layouts::
 
     (kind, n_obj, chain, target, params, ref)   # IK_RECORD: an IK kind of ik_kernel
-    (kind, n_obj, chain, table, lower, upper, 0)  # GOAL_RECORD: goals (objectives.goals)
+    (kind, n_obj, chain, table, lower, upper, collision)  # GOAL_RECORD: goals
     (kind, n_obj, shift, key)                   # a test function, or PYTHON with its key
 
 with ``chain`` one :class:`~eosma.kinematics._kernels.ChainArrays` record (frames, joint
-types).
+types) and ``collision`` one :class:`~eosma.collision.distance.CollisionArrays` (a Clearance
+goal's shapes and obstacles; empty without one).
 
 Algorithms call :func:`evaluate` (single objective) or :func:`evaluate_multi` on a whole
 population at once. Numba cannot cache a kernel that receives a function as an argument, so
@@ -61,7 +62,8 @@ def evaluate(problem, X, f):
                  f[:, np.newaxis])
         return
     if len(problem) == GOAL_RECORD:
-        goal_fitness(problem[2], problem[3], problem[4], problem[5], X, f[:, np.newaxis])
+        goal_fitness(problem[2], problem[3], problem[4], problem[5], problem[6], X,
+                     f[:, np.newaxis])
         return
     kind = problem[0]
     if kind == PYTHON:
@@ -82,7 +84,7 @@ def evaluate_multi(problem, X, F):
         ik_batch(problem[0], problem[2], problem[3], problem[4], problem[5], X, F)
         return
     if len(problem) == GOAL_RECORD:
-        goal_fitness(problem[2], problem[3], problem[4], problem[5], X, F)
+        goal_fitness(problem[2], problem[3], problem[4], problem[5], problem[6], X, F)
         return
     if problem[0] == PYTHON:
         key = problem[3]

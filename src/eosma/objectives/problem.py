@@ -7,10 +7,12 @@ import itertools
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from eosma.checks import real_array
+from eosma.collision.distance import NO_COLLISION
 from eosma.kinematics._kernels import ChainArrays
 from eosma.objectives import dispatch
 from eosma.objectives.ik_kernel import BI_KINDS, SINGLE_KINDS
@@ -46,6 +48,8 @@ class Problem:
     vec: np.ndarray = field(default_factory=lambda: _EMPTY)
     callback: Callable[[np.ndarray], np.ndarray] | None = None
     name: str = ""
+    # goals: a Clearance's shapes and obstacles (CollisionArrays); None: none
+    collision: Any = None
 
     def __post_init__(self) -> None:
         lower = real_array(self.lower, "lower bounds", finite=False).reshape(-1)
@@ -87,12 +91,14 @@ class Problem:
         ``chain`` over its joint box: Σ weight × error of the constraints plus Σ weight ×
         cost (:func:`~eosma.objectives.goals.table.goal_fitness`)."""
         from eosma.objectives.goals import check_goals, goal_table
+        from eosma.objectives.goals.clearance import collision_arrays
 
         listed = check_goals(goals)
         return cls(kind=dispatch.IK_GOALS, lower=chain.lower, upper=chain.upper,
                    frames=chain.frames, joint_types=chain.joint_types,
                    target=goal_table(listed, chain.lower, chain.upper),
-                   name=name or f"{chain.name}:goals")
+                   name=name or f"{chain.name}:goals",
+                   collision=collision_arrays(chain, listed))
 
     @classmethod
     def test_function(cls, name: str, dim: int, *, bound: float | None = None,
@@ -117,7 +123,7 @@ class Problem:
         if self.kind == dispatch.IK_GOALS:
             return (np.int64(self.kind), np.int64(self.n_obj),
                     ChainArrays(self.frames, self.joint_types), self.target, self.lower,
-                    self.upper, np.int64(0))
+                    self.upper, NO_COLLISION if self.collision is None else self.collision)
         return np.int64(self.kind), np.int64(self.n_obj), self.vec, np.int64(key)
 
     def bind(self) -> _Bound:

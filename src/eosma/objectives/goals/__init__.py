@@ -2,7 +2,8 @@
 
 Constraints (held to ``tol`` or the solve fails): :class:`Pose`, :class:`Position` (with a
 tolerance box), :class:`Orientation` (with a cone), :class:`Axis` (one tool axis along a
-direction, the roll free), :class:`LookAt`. Costs (minimised while every constraint holds):
+direction, the roll free), :class:`LookAt`, :class:`Clearance` (distances to a scene and
+between links ≥ a margin). Costs (minimised while every constraint holds):
 :class:`Posture`, :class:`Displacement`, :class:`LimitMargin`, :class:`Manipulability`. One
 module per kind, each with its compiled rows or value; :func:`goal_table` encodes a list of
 them for the compiled dispatcher (:mod:`eosma.objectives.goals.table`).
@@ -14,8 +15,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from eosma.collision.distance import NO_COLLISION
 from eosma.objectives.goals.axis import Axis
 from eosma.objectives.goals.base import Goal
+from eosma.objectives.goals.clearance import Clearance
 from eosma.objectives.goals.layout import CONSTRAINT_ROWS, width
 from eosma.objectives.goals.limit_margin import LimitMargin
 from eosma.objectives.goals.look_at import LookAt
@@ -25,12 +28,12 @@ from eosma.objectives.goals.pose import Pose
 from eosma.objectives.goals.position import Position
 from eosma.objectives.goals.posture import Displacement, Posture
 
-KINDS = (Pose, Position, Orientation, Axis, LookAt, Posture, Displacement, LimitMargin,
-         Manipulability)
+KINDS = (Pose, Position, Orientation, Axis, LookAt, Clearance, Posture, Displacement,
+         LimitMargin, Manipulability)
 
-__all__ = ["KINDS", "Axis", "Displacement", "Goal", "LimitMargin", "LookAt", "Manipulability",
-           "Orientation", "Pose", "Position", "Posture", "check_goals", "goal_table",
-           "row_count"]
+__all__ = ["KINDS", "NO_COLLISION", "Axis", "Clearance", "Displacement", "Goal",
+           "LimitMargin", "LookAt", "Manipulability", "Orientation", "Pose", "Position",
+           "Posture", "check_goals", "goal_table", "row_count"]
 
 
 def check_goals(goals) -> tuple[Goal, ...]:

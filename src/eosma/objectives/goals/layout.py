@@ -13,6 +13,8 @@ VEC = 16  # first column of the per-joint vectors
 
 # constraints: residual rows and their Jacobian rows, held to tol
 POSE, POSITION, ORIENTATION, AXIS, LOOK_AT = 1, 2, 3, 4, 5
+# a constraint without equality rows: distances ≥ a margin (inequalities of the local phase)
+CLEARANCE = 6
 # costs: a value and its gradient, minimised while every constraint holds
 POSTURE, LIMIT_MARGIN, MANIPULABILITY = 11, 12, 13
 CONSTRAINT_ROWS = {POSE: 6, POSITION: 3, ORIENTATION: 3, AXIS: 3, LOOK_AT: 3}

@@ -11,6 +11,7 @@ import numpy as np
 from eosma._jit import njit
 from eosma.kinematics._kernels import fk_jacobian
 from eosma.objectives.goals.axis import axis_rows
+from eosma.objectives.goals.clearance import clearance_index, clearance_state, summed_violation
 from eosma.objectives.goals.layout import (
     AXIS,
     KIND,
@@ -18,6 +19,7 @@ from eosma.objectives.goals.layout import (
     LOOK_AT,
     MANIPULABILITY,
     ORIENTATION,
+    P0,
     POSE,
     POSITION,
     POSTURE,
@@ -128,9 +130,10 @@ def stacked_rows(table):
 # Inlined into the objective dispatch (as ik_batch is): one compiled library fewer under every
 # algorithm that solves a goal problem.
 @njit(cache=True, error_model="numpy", inline="always")
-def goal_fitness(chain, table, lb, ub, X, F):
+def goal_fitness(chain, table, lb, ub, coll, X, F):
     """The metaheuristics' value of every row of X into F[:, 0]: Σ weight × error over the
-    constraints (a Pose's as Eq. 28, ½·position + ½·angle) plus Σ weight × cost (a
+    constraints (a Pose's as Eq. 28, ½·position + ½·angle; a Clearance's the summed
+    violation Σ_p max(0, margin − d_p) over the pairs of ``coll``) plus Σ weight × cost (a
     maximised value as its negative), so that the constraints' violation is scored first
     and the costs break ties among points that meet them."""
     n = X.shape[1]
@@ -141,6 +144,10 @@ def goal_fitness(chain, table, lb, ub, X, F):
     Je = np.empty((m, n))
     errors = np.zeros((table.shape[0], 2))
     grad = np.empty(n)
+    kc = clearance_index(table)
+    d = np.empty(coll.checked.shape[0] * coll.kind.shape[0] + coll.pairs.shape[0]
+                 if kc >= 0 else 0)
+    G0, idx0 = np.empty((0, n)), np.empty(0, dtype=np.int64)
     for i in range(X.shape[0]):
         q = X[i]
         fk_jacobian(chain.frames, chain.joint_types, q, T, J)
@@ -152,4 +159,7 @@ def goal_fitness(chain, table, lb, ub, X, F):
                 v += table[k, WEIGHT] * 0.5 * (errors[k, 0] + errors[k, 1])
             elif kind == POSITION or kind == ORIENTATION or kind == AXIS or kind == LOOK_AT:
                 v += table[k, WEIGHT] * errors[k, 0]
+        if kc >= 0:
+            clearance_state(chain.frames, chain.joint_types, q, coll, -np.inf, d, G0, idx0)
+            v += table[kc, WEIGHT] * summed_violation(d, table[kc, P0])
         F[i, 0] = v + cost_terms(table, q, T, J, lb, ub, grad, 0.0)
