@@ -151,7 +151,10 @@ def _read_npy_rows_any(path: str, what: str) -> np.ndarray:
     try:
         return _read_npy_rows(path, what)
     except InputError as exc:
-        arr = np.load(path, mmap_mode="r", allow_pickle=False)
+        try:
+            arr = np.load(path, mmap_mode="r", allow_pickle=False)
+        except (ValueError, EOFError, OSError):
+            raise exc from None
         if isinstance(arr, np.ndarray) and arr.ndim == 2 and arr.shape[1] in (7, 8) \
                 and arr.dtype.kind in "iuf":
             return np.array(arr, dtype=float)
