@@ -160,3 +160,27 @@ def test_the_paper_s_methods_take_it_through_the_fitness():
     assert res.goals[1].value == pytest.approx(max(0.0, MARGIN - report.min_distance),
                                                abs=1e-12)
 
+
+def test_the_command_line_solves_clear(capsys):
+    """``eosma solve --scene FILE --margin M``: the JSON answer's joints are clear by the
+    margin (CollisionModel), its pose holds; bad options are one-line errors."""
+    import json
+
+    from eosma.cli import main
+
+    chain, _, model = _setup("panda")
+    T = _clear_targets(chain, model, 21, 1)[0]
+    quat = Rotation.from_matrix(T[:3, :3]).as_quat(scalar_first=True)
+    base = ["solve", "--robot", "panda", "--target", *map(repr, (100 * T[:3, 3]).tolist()),
+            "--length-unit", "cm", "--quat", *map(repr, quat.tolist()), "--scene", str(SCENE)]
+    code = main([*base, "--margin", "1", "--ignore-world", *BASE["panda"], "--json"])
+    data = json.loads(capsys.readouterr().out)
+    q = np.array(data["q"])
+    assert code == 0 and data["success"]
+    assert model.distances(q).min_distance >= MARGIN - TOL
+    assert data["min_distance"] == pytest.approx(model.distances(q).min_distance, abs=1e-12)
+    assert max(_pose_errors(chain, q, T)) <= 2 * TOL
+    assert main([*base, "--margin", "-1"]) != 0
+    assert "--margin must be ≥ 0" in capsys.readouterr().err
+    assert main([*base[:-2], "--margin", "0.01"]) != 0
+    assert "--margin goes with --scene" in capsys.readouterr().err

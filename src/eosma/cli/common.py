@@ -262,6 +262,9 @@ def print_result(res, args, extra: dict | None = None) -> None:
         print(f"orientation error (Eq. 30): {res.orientation_error:.3e} rad")
     if res.rotation_error is not None:
         print(f"rotation error (geodesic): {res.rotation_error:.3e} rad")
+    if getattr(res, "min_distance", None) is not None:
+        pair = " – ".join(res.closest) if res.closest else "no pair"
+        print(f"smallest distance {res.min_distance:.6g} m ({pair})")
     ran = "" if res.compiled else " (run as Python, as a process's first solves are)"
     print(f"fitness {res.fitness:.3e}  evaluations {res.nfev}  restarts {res.restarts}  "
           f"time {res.time_s * 1e3:.1f} ms{ran}  ({res.method}, mode {res.mode}, "

@@ -21,8 +21,9 @@ from eosma.cli.io import InputError, distances, read_json, read_text
 
 # The goal options (argparse dests), in the order the help lists them
 GOAL_OPTIONS = ("axis", "axis_cone", "position_box", "box_frame", "orientation_cone", "look_at",
-                "look_axis", "maximize", "posture", "goals")
-_NEEDS = {"axis_cone": "axis", "box_frame": "position_box", "look_axis": "look_at"}
+                "look_axis", "maximize", "posture", "goals", "scene", "margin", "ignore_world")
+_NEEDS = {"axis_cone": "axis", "box_frame": "position_box", "look_axis": "look_at",
+          "margin": "scene", "ignore_world": "scene"}
 _TARGET_OPTIONS = ("target", "matrix_json", "quat", "rpy", "euler")
 GOAL_FILE_TYPES = (".toml", ".json")
 MAXIMIZE = ("manipulability", "margin")
@@ -133,6 +134,8 @@ def goal_list(args: argparse.Namespace, chain, target: np.ndarray | None) -> lis
     if args.posture is not None:
         listed.append(goals.Posture(joint_values(args.posture, "--posture", chain,
                                                  args.angle_unit)))
+    if args.scene is not None:
+        listed.append(clearance(args, chain))
     for what in dict.fromkeys(args.maximize or ()):
         listed.append(goals.Manipulability() if what == "manipulability" else
                       goals.LimitMargin())
@@ -141,6 +144,30 @@ def goal_list(args: argparse.Namespace, chain, target: np.ndarray | None) -> lis
                          "or a constraint (Pose, Position, Orientation, Axis, LookAt) in "
                          "--goals FILE")
     return listed
+
+
+def clearance(args: argparse.Namespace, chain):
+    """``--scene FILE [--margin M] [--ignore-world LINK …]``'s Clearance goal (margin in
+    --length-unit)."""
+    from eosma import goals
+    from eosma.cli.io import input_file
+    from eosma.collision import Scene
+    from eosma.collision.builtin import builtin_geometry
+
+    if chain.geometry is None and builtin_geometry(chain) is None:
+        raise InputError(f"--scene needs the robot's collision shapes: {chain.name} has none; "
+                         "give --robot panda or iiwa14, or --urdf FILE with <collision> "
+                         "elements")
+    margin = 0.0 if args.margin is None else args.margin * LENGTH_UNITS[args.length_unit]
+    if not margin >= 0.0:
+        raise InputError(f"--margin must be ≥ 0, got {args.margin}")
+    goal = goals.Clearance(Scene.from_yaml(input_file(args.scene, "--scene")), margin=margin,
+                           ignore_world=tuple(args.ignore_world or ()))
+    try:
+        goal.model(chain)
+    except ValueError as exc:
+        raise InputError(f"--ignore-world: {exc}") from None
+    return goal
 
 
 # ----------------------------------------------------------------- --goals FILE
@@ -214,6 +241,10 @@ def goal_lines(values) -> list[str]:
         g = v.goal
         if g.is_cost:
             lines.append(f"goal {g.label:<{width}}  cost ({g.sense})    {v.value:.6g} {g.unit}")
+            continue
+        if g.label == "Clearance":
+            lines.append(f"goal {g.label:<{width}}  constraint  violation {v.value:.3e} m "
+                         f"(margin {g.margin:g} m)  {'holds' if v.holds else 'MISSED'}")
             continue
         units = g.unit.split(", ")
         errors = ", ".join(f"{e:.3e} {u}" for e, u in zip(v.errors, units, strict=False))

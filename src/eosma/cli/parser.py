@@ -241,6 +241,14 @@ def add_goal_args(p: argparse.ArgumentParser) -> None:
                         "keys its keyword arguments (e.g. kind = \"Axis\", local_axis = [0, 0, "
                         "1], direction = [0, 0, -1], cone = 0.1); lengths in m and angles in "
                         "rad inside the file, whatever the units of the command line")
+    g.add_argument("--scene", metavar="FILE", type=file_name,
+                   help="a Clearance constraint: every robot shape at least --margin from the "
+                        "obstacles of this cuRobo world YAML and from its other links")
+    g.add_argument("--margin", type=real(), metavar="M",
+                   help="with --scene: the clearance, in --length-unit (default 0)")
+    g.add_argument("--ignore-world", nargs="+", metavar="LINK",
+                   help="with --scene: links not checked against the scene (a base on the "
+                        "table)")
 
 
 def add_pareto_parser(sub) -> None:
