@@ -1,0 +1,194 @@
+"""Collision-free IK (issue 27, part 4): ``goals.Clearance`` against rejection sampling (not a
+test).
+
+Protocol (cuRobo's IK benchmark): targets are the FK of random joints inside the limits whose
+every pair (robot–obstacle and self) is ≥ 2 cm apart, so a clear solution exists. A solve
+succeeds when its joints lie inside the limits, the pose holds to 1e-9 m and 1e-9 rad
+(eosma's FK of the same chain; geodesic angle from the rotation vector) and every pair is at
+least ``--margin`` (1 cm) apart, by eosma's :class:`~eosma.collision.CollisionModel` on the
+same primitives, apart from the solver's path.
+
+Solvers:
+- ``eosma``: ``solve_ik(chain, T, goals=[Clearance(scene, margin)])``.
+- ``rtb-reject``: Robotics Toolbox ``ik_LM`` (C++, tol 1e-20) from a random start, the answer
+  checked for clearance, again from another random start until one is clear or
+  ``--tries`` ran (MoveIt's way with KDL).
+- ``tracik-reject``: the same with TRAC-IK (pytracik, "Speed", 5 ms, eps 1e-9).
+
+Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
+fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
+cuRobo's ``collision_table`` and ``collision_test`` and ``narrow`` (this file: a shelf slot
+32 cm high, its targets with the flange inside the slot). The base links that stand on the table are
+not checked against the world (``IGNORE``). Time: perf_counter around one Python call (the
+peers' retries included), medians and 95th percentiles; the machine is shared, so read ratios.
+
+    NUMBA_NUM_THREADS=1 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+import eosma
+from eosma import goals
+from eosma.collision import CollisionModel, Scene, load_urdf
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data"
+IGNORE = {"panda": ("panda_link0", "panda_link1"), "iiwa14": ("lbr_iiwa_link_0",)}
+
+
+def narrow_scene() -> Scene:
+    """cuRobo's collision_test table and box, and a shelf slot in front of the base: two
+    boards 0.32 m apart (surfaces at 0.25 and 0.57 m) and a back wall at x = 0.8 m."""
+    s = Scene.from_yaml(DATA / "curobo" / "collision_test.yml")
+    s.add_box("board_low", (0.4, 0.9, 0.03), [0.6, 0.0, 0.235, 1, 0, 0, 0])
+    s.add_box("board_high", (0.4, 0.9, 0.03), [0.6, 0.0, 0.585, 1, 0, 0, 0])
+    s.add_box("back", (0.03, 0.9, 0.8), [0.815, 0.0, 0.4, 1, 0, 0, 0])
+    return s
+
+
+def in_slot(T: np.ndarray) -> bool:
+    """The narrow scene's targets: the flange inside the shelf slot."""
+    x, y, z = T[:3, 3]
+    return bool(0.45 <= x <= 0.75 and abs(y) <= 0.3 and 0.30 <= z <= 0.52)
+
+
+def scenes() -> dict[str, Scene]:
+    return {"collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
+            "collision_test": Scene.from_yaml(DATA / "curobo" / "collision_test.yml"),
+            "narrow": narrow_scene()}
+
+
+def robot(name: str):
+    if name == "panda":
+        return load_urdf(DATA / "panda_collision.urdf", base_link="panda_link0",
+                         tip_link="panda_link8", srdf=DATA / "panda.srdf",
+                         joint_values={"panda_finger_joint1": 0.04})
+    return eosma.get_robot(name)
+
+
+def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_000):
+    """FK of random joints ≥ ``clear`` apart everywhere (cuRobo's protocol), and with
+    ``where`` only poses it accepts."""
+    out, draws = [], 0
+    while len(out) < count and draws < max_draws:
+        Q = chain.random_q(rng, 256)
+        draws += 256
+        for q in Q:
+            if len(out) >= count:
+                break
+            T = chain.fk(q)
+            if (where is None or where(T)) and model.distances(q).min_distance >= clear:
+                out.append(T)
+    return out, draws
+
+
+def score(chain, model, q, T, margin, tol):
+    """(success, clearance) of joints q for the pose T."""
+    if q is None or not np.all(np.isfinite(q)):
+        return False, float("nan")
+    F = chain.fk(q)
+    position = float(np.linalg.norm(F[:3, 3] - T[:3, 3]))
+    angle = float(Rotation.from_matrix(T[:3, :3].T @ F[:3, :3]).magnitude())
+    clear = model.distances(q).min_distance
+    ok = bool(chain.within_limits(q)) and position <= tol and angle <= tol and clear >= margin
+    return ok, clear
+
+
+def run_eosma(chain, goal, T, seed):
+    return eosma.solve_ik(chain, T, goals=[goal], seed=seed).q
+
+
+def rejection(solve, chain, model, margin, tries, rng):
+    """A peer's ``solve(T, start) -> q or None`` retried from random starts until clear."""
+    def run(T, seed):
+        q = None
+        for _ in range(tries):
+            q = solve(T, chain.random_q(rng))
+            if q is not None and chain.within_limits(q) and \
+                    model.distances(q).min_distance >= margin:
+                return q
+        return q
+    return run
+
+
+def peers(name, chain, model, margin, tries, seed, which):
+    out = {}
+    if "rtb" in which:
+        from _peers import make_rtb
+
+        rtb = make_rtb(name)
+        out["rtb-reject"] = rejection(lambda T, q0: rtb(T, q0)[0], chain, model, margin, tries,
+                                      np.random.default_rng(seed + 1))
+    if "tracik" in which:
+        from _peers import make_tracik
+
+        tracik = make_tracik(name)
+        out["tracik-reject"] = rejection(tracik, chain, model, margin, tries,
+                                         np.random.default_rng(seed + 2))
+    return out
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--targets", type=int, default=50)
+    p.add_argument("--margin", type=float, default=0.01)
+    p.add_argument("--tol", type=float, default=1e-9)
+    p.add_argument("--tries", type=int, default=50, help="rejection sampling's starts")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
+    p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
+                                                   "narrow"])
+    p.add_argument("--peers", nargs="*", default=["rtb", "tracik"])
+    p.add_argument("--json", type=Path)
+    args = p.parse_args()
+    rows = []
+    root = np.random.SeedSequence(args.seed)
+    for name in args.robots:
+        chain = robot(name)
+        for scene_name in args.scenes:
+            scene = scenes()[scene_name]
+            model = CollisionModel(chain, scene, ignore_world=IGNORE[name])
+            goal = goals.Clearance(scene, margin=args.margin, ignore_world=IGNORE[name])
+            target_seed, solver_seed = root.spawn(2)
+            Ts, draws = targets(chain, model, np.random.default_rng(target_seed), args.targets,
+                                in_slot if scene_name == "narrow" else None)
+            eosma.solve_ik(chain, Ts[0], goals=[goal], seed=0)  # compile outside the clock
+            solvers = {"eosma": lambda T, s, c=chain, g=goal: run_eosma(c, g, T, s)}
+            solvers.update(peers(name, chain, model, args.margin, args.tries,
+                                 int(solver_seed.generate_state(1)[0]), args.peers))
+            for solver, run in solvers.items():
+                times, clears, ok = [], [], 0
+                for k, T in enumerate(Ts):
+                    t0 = time.perf_counter()
+                    q = run(T, k)
+                    times.append(time.perf_counter() - t0)
+                    good, clear = score(chain, model, q, T, args.margin, args.tol)
+                    ok += good
+                    if good:
+                        clears.append(clear)
+                row = {"robot": name, "scene": scene_name, "solver": solver,
+                       "targets": len(Ts), "target_draws": draws,
+                       "success": ok / len(Ts), "median_ms": 1e3 * float(np.median(times)),
+                       "p95_ms": 1e3 * float(np.percentile(times, 95)),
+                       "min_clearance_m": min(clears) if clears else None}
+                rows.append(row)
+                print(f"{name:7s} {scene_name:15s} {solver:14s} success {row['success']:6.1%}"
+                      f"  median {row['median_ms']:8.3f} ms  p95 {row['p95_ms']:8.3f} ms  "
+                      f"smallest clearance "
+                      f"{'-' if not clears else f'{min(clears):.4f}'} m", flush=True)
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()
