@@ -9,6 +9,13 @@ G_A·dq₀), the step of least H-weighted change that meets A's rows as equaliti
 still lowers the LM model of the pose rows most). The prototype
 ``benchmarks/proto_clearance_local.py`` measured the active set against an exact penalty and
 rejection sampling: 96 %, 92 %, 59 % of Panda targets in a shelf scene, 8 starts each.
+
+:func:`~eosma.ik.goal_lm.converge_goals` runs it only as a repair: the rows converge first
+without distances, and only an exact start closer than the margin goes on with the active
+set (``benchmarks/bench_clearance.py``, 100 targets per scene, Panda and iiwa 14 in cuRobo's
+collision_table and collision_test and a shelf slot: the active set from the first step
+succeeded on 99–100 % at medians of 0.35–14 ms a call; converging first, then repairing,
+on 100 % at 0.28–0.56 ms).
 """
 
 from __future__ import annotations

@@ -52,11 +52,13 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
     """Projected LM from q (in place, inside [lb, ub]) until every constraint of ``table``
     holds to ``tol``; a joint at a limit that the step pushes outwards is frozen for that
     step, as in :func:`eosma.ik.lm_kernels.converge`. With a Clearance (its shapes and
-    obstacles in ``coll``) each step is moved onto the near pairs' linearised rows
-    (:func:`eosma.ik.goal_clear.project`) and a trial is kept while clearance is violated
-    when it lowers the violation, after that when it keeps it within ``tol`` and lowers
-    the pose rows' cost. Returns (largest error, steps), with each goal's errors in
-    ``errors`` (G, 2; a Clearance's: its violation and d_min)."""
+    obstacles in ``coll``) the rows converge first as without one (no distances: most
+    starts that reach the pose are clear, and that is rejection sampling's cost); an exact
+    q closer than the margin is then repaired for up to ``max_iter`` more steps, each moved
+    onto the near pairs' linearised rows (:func:`eosma.ik.goal_clear.project`), a trial
+    kept while clearance is violated when it lowers the violation, after that when it
+    keeps it within ``tol`` and lowers the rows' cost. Returns (largest error, steps), with
+    each goal's errors in ``errors`` (G, 2; a Clearance's: its violation and d_min)."""
     n = q.shape[0]
     T = np.empty((3, 4))
     J = np.empty((6, n))
@@ -78,9 +80,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
     margin = table[kc, P0] if kc >= 0 else 0.0
     viol, dmin, count = 0.0, np.inf, 0
     viol_new, dmin_new, count_new = 0.0, np.inf, 0
-    if kc >= 0:
-        dmin, _, count = clearance_state(frames, jtypes, q, coll, margin + BAND, d, G, idx)
-        viol = max(0.0, margin - dmin)
+    active = False  # the Clearance's rows in the steps (after the rows converged)
     fk_jacobian(frames, jtypes, q, T, J)
     worst = constraint_rows(table, T, J, e, Je, errors)
     cost = 0.0
@@ -88,7 +88,18 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
         cost += e[r] * e[r]
     lam = _LAMBDA0
     it = 0
-    while it < max_iter and not (worst <= tol and viol <= tol):
+    limit = max_iter
+    while True:
+        if not (it < limit and not (worst <= tol and viol <= tol)):
+            if kc < 0 or active:
+                break
+            active = True
+            dmin, _, count = clearance_state(frames, jtypes, q, coll, margin + BAND, d, G, idx)
+            viol = max(0.0, margin - dmin)
+            if viol <= tol or not worst <= tol:  # clear, or the rows not reached
+                break
+            limit = it + max_iter
+            lam = _LAMBDA0
         it += 1
         for j in range(n):
             free[j] = True
@@ -111,7 +122,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
         cost_new = 0.0
         for r in range(m):
             cost_new += e_new[r] * e_new[r]
-        if kc >= 0:
+        if active:
             dmin_new, _, count_new = clearance_state(frames, jtypes, q_new, coll,
                                                      margin + BAND, d_new, G_new, idx_new)
             viol_new = max(0.0, margin - dmin_new)
@@ -125,17 +136,22 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
                 for j in range(n):
                     Je[r, j] = Je_new[r, j]
             worst, cost = worst_new, cost_new
-            lam = max(lam / 3.0, 1e-12 if kc < 0 else _LAMBDA_MIN_CLEAR)
-            if kc >= 0:
+            lam = max(lam / 3.0, _LAMBDA_MIN_CLEAR if active else 1e-12)
+            if active:
                 d, d_new, G, G_new, idx, idx_new = d_new, d, G_new, G, idx_new, idx
                 viol, dmin, count = viol_new, dmin_new, count_new
         else:
             lam *= 4.0
             if lam > _LAMBDA_MAX:
-                break
+                if kc < 0 or active:
+                    break
+                limit = it  # the rows stalled: the clearance of q decides above
     fk_jacobian(frames, jtypes, q, T, J)  # errors of q itself (a rejected trial wrote them)
     worst = constraint_rows(table, T, J, e, Je, errors)
     if kc >= 0:
+        if not active:  # the steps stopped before the rows converged
+            dmin, _, _ = clearance_state(frames, jtypes, q, coll, -np.inf, d, G, idx)
+            viol = max(0.0, margin - dmin)
         errors[kc, 0], errors[kc, 1] = viol, dmin
         worst = max(worst, viol)
     return worst, it

@@ -3,12 +3,13 @@ from every obstacle of ``scene`` and, with ``self_collision``, from the other li
 active self pairs (:mod:`eosma.collision`).
 
 Error v = max(0, margin − d_min), d_min the smallest signed distance over the pairs; the goal
-holds when v ≤ tol. It stacks no equality rows: the local phase keeps the pairs closer than
-margin + :data:`BAND` as linearised inequalities d_p + ∇d_p·dq ≥ margin + BAND/2, an active
-set (:mod:`eosma.ik.goal_clear`); the metaheuristics' fitness adds weight × Σ_p max(0,
-margin − d_p), the summed violation over the pairs, in the spirit of Eq. 28. The robot's
-shapes and the obstacles travel beside the goal table, one
-:class:`~eosma.collision.distance.CollisionArrays` record (empty without a Clearance).
+holds when v ≤ tol. It stacks no equality rows: the local phase converges the other rows
+first, then repairs an exact start closer than the margin with the pairs within margin +
+:data:`BAND` as linearised inequalities, an active set (:mod:`eosma.ik.goal_clear`); the
+metaheuristics' fitness adds weight × Σ_p max(0, margin − d_p), the summed violation over the
+pairs, in the spirit of Eq. 28. The robot's shapes and the obstacles travel beside the goal
+table, one :class:`~eosma.collision.distance.CollisionArrays` record (empty without a
+Clearance).
 """
 
 from __future__ import annotations
