@@ -5,11 +5,15 @@ Protocol (cuRobo's IK benchmark): targets are the FK of random joints inside the
 every pair (robot–obstacle and self) is ≥ 2 cm apart, so a clear solution exists. A solve
 succeeds when its joints lie inside the limits, the pose holds to 1e-9 m and 1e-9 rad
 (eosma's FK of the same chain; geodesic angle from the rotation vector) and every pair is at
-least ``--margin`` (1 cm) apart, by eosma's :class:`~eosma.collision.CollisionModel` on the
-same primitives, apart from the solver's path.
+least ``--margin`` (1 cm) apart, both by eosma's :class:`~eosma.collision.CollisionModel`
+and by coal on the same primitives (``_coal_check.py``: a NumPy FK places the shapes), apart
+from the solver's path; the smallest clearance reported is coal's. ``eosma-batch`` is one
+``solve_ik_batch`` call over all targets (its time per target, and solves per second).
 
 Solvers:
 - ``eosma``: ``solve_ik(chain, T, goals=[Clearance(scene, margin)])``.
+- ``eosma-reject``: eosma's plain pose solve (``solve_ik(chain, T)``, seeds k, k + M, …),
+  checked for clearance and repeated until clear or ``--tries`` ran: what the goal adds.
 - ``rtb-reject``: Robotics Toolbox ``ik_LM`` (C++, tol 1e-20) from a random start, the answer
   checked for clearance, again from another random start until one is clear or
   ``--tries`` ran (MoveIt's way with KDL).
@@ -18,9 +22,11 @@ Solvers:
 Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
 fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
 cuRobo's ``collision_table`` and ``collision_test`` and ``narrow`` (this file: a shelf slot
-32 cm high, its targets with the flange inside the slot). The base links that stand on the table are
-not checked against the world (``IGNORE``). Time: perf_counter around one Python call (the
-peers' retries included), medians and 95th percentiles; the machine is shared, so read ratios.
+32 cm high, its targets with the flange inside the slot). The base links that stand on the
+table are not checked against the world (``IGNORE``). eosma runs compiled throughout (no
+Python twins, :mod:`eosma._tiers`), compiled before the clock starts. Time: perf_counter
+around one Python call (the peers' retries included), medians and 95th percentiles; the
+machine is shared, so read ratios.
 
     NUMBA_NUM_THREADS=1 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py
 """
@@ -38,9 +44,12 @@ from scipy.spatial.transform import Rotation
 
 import eosma
 from eosma import goals
+from eosma._tiers import compiled_only
 from eosma.collision import CollisionModel, Scene, load_urdf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _coal_check import CoalClearance
+
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
 IGNORE = {"panda": ("panda_link0", "panda_link1"), "iiwa14": ("lbr_iiwa_link_0",)}
@@ -92,15 +101,16 @@ def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_00
     return out, draws
 
 
-def score(chain, model, q, T, margin, tol):
-    """(success, clearance) of joints q for the pose T."""
+def score(chain, model, coal_check, q, T, margin, tol):
+    """(success, coal's clearance) of joints q for the pose T."""
     if q is None or not np.all(np.isfinite(q)):
         return False, float("nan")
     F = chain.fk(q)
     position = float(np.linalg.norm(F[:3, 3] - T[:3, 3]))
     angle = float(Rotation.from_matrix(T[:3, :3].T @ F[:3, :3]).magnitude())
-    clear = model.distances(q).min_distance
-    ok = bool(chain.within_limits(q)) and position <= tol and angle <= tol and clear >= margin
+    clear = coal_check.min_distance(q) if coal_check is not None else float("nan")
+    ok = (bool(chain.within_limits(q)) and position <= tol and angle <= tol
+          and model.distances(q).min_distance >= margin and not clear < margin)
     return ok, clear
 
 
@@ -116,6 +126,18 @@ def rejection(solve, chain, model, margin, tries, rng):
             q = solve(T, chain.random_q(rng))
             if q is not None and chain.within_limits(q) and \
                     model.distances(q).min_distance >= margin:
+                return q
+        return q
+    return run
+
+
+def eosma_reject(chain, model, margin, tries, count):
+    """The plain pose solve retried with other seeds until clear."""
+    def run(T, k):
+        q = None
+        for t in range(tries):
+            q = eosma.solve_ik(chain, T, seed=k + t * count).q
+            if chain.within_limits(q) and model.distances(q).min_distance >= margin:
                 return q
         return q
     return run
@@ -139,6 +161,11 @@ def peers(name, chain, model, margin, tries, seed, which):
 
 
 def main() -> None:
+    with compiled_only():  # plain pose solves compiled from the first (no Python twins)
+        _main()
+
+
+def _main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--targets", type=int, default=50)
     p.add_argument("--margin", type=float, default=0.01)
@@ -148,7 +175,9 @@ def main() -> None:
     p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
     p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
                                                    "narrow"])
-    p.add_argument("--peers", nargs="*", default=["rtb", "tracik"])
+    p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik"])
+    p.add_argument("--no-coal", dest="coal", action="store_false",
+                   help="clearance by eosma's CollisionModel only")
     p.add_argument("--json", type=Path)
     args = p.parse_args()
     rows = []
@@ -163,16 +192,25 @@ def main() -> None:
             Ts, draws = targets(chain, model, np.random.default_rng(target_seed), args.targets,
                                 in_slot if scene_name == "narrow" else None)
             eosma.solve_ik(chain, Ts[0], goals=[goal], seed=0)  # compile outside the clock
+            eosma.solve_ik(chain, Ts[0], seed=0)
             solvers = {"eosma": lambda T, s, c=chain, g=goal: run_eosma(c, g, T, s)}
+            if "eosma-reject" in args.peers:
+                solvers["eosma-reject"] = eosma_reject(chain, model, args.margin, args.tries,
+                                                       len(Ts))
             solvers.update(peers(name, chain, model, args.margin, args.tries,
                                  int(solver_seed.generate_state(1)[0]), args.peers))
+            coal_check = CoalClearance(model) if args.coal else None
+            eosma.solve_ik_batch(chain, np.stack(Ts[:2]), goals=[goal], seed=0)  # compile
+            t0 = time.perf_counter()
+            batch = eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
+            batch_s = time.perf_counter() - t0
             for solver, run in solvers.items():
                 times, clears, ok = [], [], 0
                 for k, T in enumerate(Ts):
                     t0 = time.perf_counter()
                     q = run(T, k)
                     times.append(time.perf_counter() - t0)
-                    good, clear = score(chain, model, q, T, args.margin, args.tol)
+                    good, clear = score(chain, model, coal_check, q, T, args.margin, args.tol)
                     ok += good
                     if good:
                         clears.append(clear)
@@ -186,6 +224,17 @@ def main() -> None:
                       f"  median {row['median_ms']:8.3f} ms  p95 {row['p95_ms']:8.3f} ms  "
                       f"smallest clearance "
                       f"{'-' if not clears else f'{min(clears):.4f}'} m", flush=True)
+            results = [score(chain, model, coal_check, q, T, args.margin, args.tol)
+                       for q, T in zip(batch.q, Ts, strict=True)]
+            clears = [c for good, c in results if good]
+            row = {"robot": name, "scene": scene_name, "solver": "eosma-batch",
+                   "targets": len(Ts), "success": sum(g for g, _ in results) / len(Ts),
+                   "per_target_ms": 1e3 * batch_s / len(Ts), "solves_per_s": len(Ts) / batch_s,
+                   "min_clearance_m": min(clears) if clears else None}
+            rows.append(row)
+            print(f"{name:7s} {scene_name:15s} eosma-batch    success {row['success']:6.1%}"
+                  f"  {row['per_target_ms']:.3f} ms per target, {row['solves_per_s']:.0f} "
+                  f"solves/s", flush=True)
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
 
