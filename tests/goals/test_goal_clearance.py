@@ -184,3 +184,49 @@ def test_the_command_line_solves_clear(capsys):
     assert "--margin must be ≥ 0" in capsys.readouterr().err
     assert main([*base[:-2], "--margin", "0.01"]) != 0
     assert "--margin goes with --scene" in capsys.readouterr().err
+
+
+def test_a_goals_table_names_the_scene_file(capsys, tmp_path):
+    """``{"kind": "Clearance", "scene": PATH, …}`` round-trips through goal_mapping and
+    solves clear from ``eosma solve --goals FILE``; a missing file is one clear error."""
+    import json
+
+    from eosma.cli import main
+    from eosma.objectives.goals.mapping import goal_from_mapping, goal_mapping
+
+    chain, _, model = _setup("panda")
+    entry = {"kind": "Clearance", "scene": str(SCENE), "margin": MARGIN,
+             "ignore_world": list(BASE["panda"])}
+    goal = goal_from_mapping(entry, "goal 1", chain.dof, chain.lower, chain.upper)
+    assert goal.scene.names == Scene.from_yaml(SCENE).names
+    back = goal_mapping(goal)
+    assert back == entry
+    with pytest.raises(ValueError, match="no file to name"):
+        goal_mapping(goals.Clearance(Scene().add_sphere("s", (1, 0, 0), 0.1)))
+    with pytest.raises(ValueError, match="not found"):
+        goal_from_mapping({**entry, "scene": str(tmp_path / "none.yml")}, "goal 1", chain.dof,
+                          chain.lower, chain.upper)
+    T = _clear_targets(chain, model, 23, 1)[0]
+    path = tmp_path / "goals.json"
+    path.write_text(json.dumps([{"kind": "Pose", "T": T.tolist()}, entry]))
+    assert main(["solve", "--robot", "panda", "--goals", str(path), "--json"]) == 0
+    q = np.array(json.loads(capsys.readouterr().out)["q"])
+    assert model.distances(q).min_distance >= MARGIN - TOL
+
+
+def test_a_study_spec_takes_a_clearance_goal_with_its_scene_file():
+    from eosma.bench.runner import settings_of
+    from eosma.bench.spec import ExperimentSpec
+
+    entry = {"kind": "Clearance", "scene": str(SCENE), "margin": MARGIN,
+             "ignore_world": list(BASE["panda"])}
+    spec = ExperimentSpec.from_dict({"name": "clear", "robot": "panda", "mode": "pose",
+                                     "metric": "geodesic", "seed": 1, "runs": 1,
+                                     "targets": {"count": 2}, "algorithms": ["EOSMA-LM"],
+                                     "goals": [entry]})
+    assert spec.goals == (entry,)
+    again = ExperimentSpec.from_dict(spec.to_dict(), stored=True)
+    assert again == spec
+    (goal,) = settings_of(spec).goal_objects()  # as a study's workers read it
+    assert isinstance(goal, goals.Clearance) and goal.margin == MARGIN
+    assert goal.scene.names == Scene.from_yaml(SCENE).names

@@ -141,8 +141,8 @@ def goal_list(args: argparse.Namespace, chain, target: np.ndarray | None) -> lis
                       goals.LimitMargin())
     if all(g.is_cost for g in listed):
         raise InputError("goals need a constraint to reach: give --target, --axis, --look-at "
-                         "or a constraint (Pose, Position, Orientation, Axis, LookAt) in "
-                         "--goals FILE")
+                         "or a constraint (Pose, Position, Orientation, Axis, LookAt, "
+                         "Clearance) in --goals FILE")
     return listed
 
 

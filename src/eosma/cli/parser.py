@@ -237,7 +237,8 @@ def add_goal_args(p: argparse.ArgumentParser) -> None:
     g.add_argument("--goals", metavar="FILE", type=file_name,
                    help="goals in a TOML file ([[goals]] tables) or a JSON one (a list of "
                         "objects): kind = a goal class (Pose, Position, Orientation, Axis, "
-                        "LookAt, Posture, Displacement, LimitMargin, Manipulability), the other "
+                        "LookAt, Clearance, Posture, Displacement, LimitMargin, "
+                        "Manipulability; a Clearance's scene = a world file's path), the other "
                         "keys its keyword arguments (e.g. kind = \"Axis\", local_axis = [0, 0, "
                         "1], direction = [0, 0, -1], cone = 0.1); lengths in m and angles in "
                         "rad inside the file, whatever the units of the command line")

@@ -3,13 +3,16 @@
 constructor's keyword names, lengths in m and angles in rad. :func:`goal_from_mapping` reads
 one (a ValueError saying what is wrong and what the kind takes), :func:`goal_mapping` writes
 one back (canonical: the class name, lists of floats, defaults left out), and the two round
-trip."""
+trip. A Clearance's ``scene`` is a cuRobo world file's path in a table
+(``{"kind": "Clearance", "scene": "table.yml", "margin": 0.01}``), read when the goal is made
+and written back as that path."""
 
 from __future__ import annotations
 
 import inspect
 import json
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -54,6 +57,8 @@ def goal_from_mapping(entry: Any, where: str, dof: int, lower: np.ndarray,
         raise ValueError(f"{where} ({cls.__name__}) needs {' and '.join(missing)}; "
                          f"{cls.__name__} takes {', '.join(params)}")
     try:
+        if cls.__name__ == "Clearance":
+            keys = _scene_file(keys, where)
         goal = cls(**keys)
         goal.encode(dof, lower, upper)
     except (ValueError, TypeError) as exc:
@@ -62,7 +67,28 @@ def goal_from_mapping(entry: Any, where: str, dof: int, lower: np.ndarray,
     return goal
 
 
+def _scene_file(keys: dict, where: str) -> dict:
+    """A Clearance's keys with its ``scene`` path read as a Scene that remembers the path."""
+    from eosma.collision.scene import Scene
+
+    path = keys.get("scene")
+    if not isinstance(path, str):
+        raise ValueError(f"scene must be the path of a cuRobo world YAML file, got "
+                         f"{json.dumps(path, default=str)[:40]}")
+    scene = Scene.from_yaml(Path(path))
+    scene.source = path
+    return {**keys, "scene": scene}
+
+
 def _plain(value: Any) -> Any:
+    if isinstance(value, tuple):  # link names
+        return list(value)
+    if hasattr(value, "add_box"):  # a Scene: the file it came from
+        source = getattr(value, "source", None)
+        if source is None:
+            raise ValueError("a Clearance whose scene was built in Python has no file to name "
+                             "in a goals table; read it with Scene.from_yaml(path)")
+        return source
     if isinstance(value, np.ndarray | np.generic):
         return value.tolist()
     if hasattr(value, "as_matrix"):  # a SciPy Rotation
