@@ -38,6 +38,7 @@ class Scene:
     """Named obstacles; ``add_*`` return the scene, so calls chain."""
 
     def __init__(self) -> None:
+        self.source: str | None = None  # the world file it was read from, where one names it
         self.names: list[str] = []
         self._kind: list[int] = []
         self._pose: list[np.ndarray] = []
