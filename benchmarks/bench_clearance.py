@@ -102,15 +102,17 @@ def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_00
 
 
 def score(chain, model, coal_check, q, T, margin, tol):
-    """(success, coal's clearance) of joints q for the pose T."""
+    """(success, clearance: coal's, or eosma's with ``coal_check`` None) of joints q for the
+    pose T."""
     if q is None or not np.all(np.isfinite(q)):
         return False, float("nan")
     F = chain.fk(q)
     position = float(np.linalg.norm(F[:3, 3] - T[:3, 3]))
     angle = float(Rotation.from_matrix(T[:3, :3].T @ F[:3, :3]).magnitude())
-    clear = coal_check.min_distance(q) if coal_check is not None else float("nan")
+    mine = model.distances(q).min_distance
+    clear = coal_check.min_distance(q) if coal_check is not None else mine
     ok = (bool(chain.within_limits(q)) and position <= tol and angle <= tol
-          and model.distances(q).min_distance >= margin and not clear < margin)
+          and mine >= margin and clear >= margin)
     return ok, clear
 
 
