@@ -230,3 +230,20 @@ def test_a_study_spec_takes_a_clearance_goal_with_its_scene_file():
     (goal,) = settings_of(spec).goal_objects()  # as a study's workers read it
     assert isinstance(goal, goals.Clearance) and goal.margin == MARGIN
     assert goal.scene.names == Scene.from_yaml(SCENE).names
+
+
+def test_without_clearance_a_pose_s_value_is_still_its_larger_error():
+    """A batch and a path without Clearance give a Pose the larger of its position and angle
+    errors (an Orientation that the pose's rotation contradicts leaves its angle large)."""
+    chain = get_robot("panda")
+    rng = np.random.default_rng(8)
+    Ts = np.stack([chain.fk(q) for q in chain.random_q(rng, 6)])
+    clash = [goals.Orientation(np.eye(3))]
+    batch = solve_ik_batch(chain, Ts, goals=clash, seed=3, max_failures=1)
+    assert np.array_equal(batch.goal_values[:, 0],
+                          np.maximum(batch.position_error, batch.rotation_error))
+    assert (batch.rotation_error > batch.position_error).any()
+    path = solve_path(chain, Ts[:3], goals=clash, seed=4, max_failures=1)
+    assert np.array_equal(path.goal_values[:, 0],
+                          np.maximum(path.position_error, path.rotation_error))
+    assert (path.rotation_error > path.position_error).any()

@@ -147,7 +147,7 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
     Q_ref = joint_rows(chain, q_ref, "q_ref", m_rows) if q_ref is not None else None
     table, labels, bad, cost = tables(chain, targets, goals, mode, Q_ref)
     coll, clear, column = shared_clearance(chain, goals)
-    column += 1 if targets is not None else 0
+    column += 1 if clear is not None and targets is not None else 0
     m = table.shape[0]
     X0 = joint_rows(chain, x0 if x0 is not None else q_ref, "x0", m)
     root, seed_value = root_words(seed)

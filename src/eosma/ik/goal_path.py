@@ -45,7 +45,7 @@ def solve_path(chain: Chain, poses, goals, *, q0=None, mode=None, seed=None, tol
     table, labels, bad, cost = tables(chain, poses, goals, mode,
                                       np.zeros((count or len(np.asarray(poses)), chain.dof)))
     coll, clear, column = shared_clearance(chain, goals)
-    column += 1 if poses is not None else 0
+    column += 1 if clear is not None and poses is not None else 0
     writable = table.copy()  # each waypoint's Displacement row is set in the kernel ...
     table = writable.view()
     table.setflags(write=False)  # ... which reads it through this read-only view
