@@ -4,7 +4,8 @@ test).
 Protocol (cuRobo's IK benchmark): targets are the FK of random joints inside the limits whose
 every pair (robot–obstacle and self) is ≥ 2 cm apart, so a clear solution exists. A solve
 succeeds when its joints lie inside the limits, the pose holds to 1e-9 m and 1e-9 rad
-(eosma's FK of the same chain; geodesic angle from the rotation vector) and every pair is at
+(eosma's FK of the same chain and, for the Panda, pinocchio's FK of the URDF; geodesic angle
+from the rotation vector) and every pair is at
 least ``--margin`` (1 cm) apart, both by eosma's :class:`~eosma.collision.CollisionModel`
 and by coal on the same primitives (``_coal_check.py``: a NumPy FK places the shapes), apart
 from the solver's path; the smallest clearance reported is coal's. ``eosma-batch`` is one
@@ -28,7 +29,11 @@ Python twins, :mod:`eosma._tiers`), compiled before the clock starts. Time: perf
 around one Python call (the peers' retries included), medians and 95th percentiles; the
 machine is shared, so read ratios.
 
-    NUMBA_NUM_THREADS=1 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py
+    NUMBA_NUM_THREADS=1 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py \
+        --json benchmarks/data/clearance.json
+
+(``data/clearance.json``: the shared 2-core x86-64 development machine, one thread, 100
+targets per scene, seed 0.)
 """
 
 from __future__ import annotations
@@ -101,18 +106,39 @@ def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_00
     return out, draws
 
 
-def score(chain, model, coal_check, q, T, margin, tol):
+def pinocchio_fk(name: str):
+    """``fk(q) -> 4×4`` by pinocchio on the Panda's URDF (fingers 4 cm open), else None."""
+    if name != "panda":
+        return None
+    import pinocchio as pin
+
+    m = pin.buildModelFromUrdf(str(DATA / "panda_collision.urdf"))
+    data, frame = m.createData(), m.getFrameId("panda_link8")
+
+    def fk(q):
+        full = np.full(m.nq, 0.04)
+        full[:7] = q
+        pin.framesForwardKinematics(m, data, full)
+        return data.oMf[frame].homogeneous
+
+    return fk
+
+
+def _pose_ok(F, T, tol) -> bool:
+    position = float(np.linalg.norm(F[:3, 3] - T[:3, 3]))
+    angle = float(Rotation.from_matrix(T[:3, :3].T @ F[:3, :3]).magnitude())
+    return position <= tol and angle <= tol
+
+
+def score(chain, model, coal_check, q, T, margin, tol, other_fk=None):
     """(success, clearance: coal's, or eosma's with ``coal_check`` None) of joints q for the
     pose T."""
     if q is None or not np.all(np.isfinite(q)):
         return False, float("nan")
-    F = chain.fk(q)
-    position = float(np.linalg.norm(F[:3, 3] - T[:3, 3]))
-    angle = float(Rotation.from_matrix(T[:3, :3].T @ F[:3, :3]).magnitude())
+    pose = _pose_ok(chain.fk(q), T, tol) and (other_fk is None or _pose_ok(other_fk(q), T, tol))
     mine = model.distances(q).min_distance
     clear = coal_check.min_distance(q) if coal_check is not None else mine
-    ok = (bool(chain.within_limits(q)) and position <= tol and angle <= tol
-          and mine >= margin and clear >= margin)
+    ok = bool(chain.within_limits(q)) and pose and mine >= margin and clear >= margin
     return ok, clear
 
 
@@ -202,6 +228,7 @@ def _main() -> None:
             solvers.update(peers(name, chain, model, args.margin, args.tries,
                                  int(solver_seed.generate_state(1)[0]), args.peers))
             coal_check = CoalClearance(model) if args.coal else None
+            other_fk = pinocchio_fk(name)
             eosma.solve_ik_batch(chain, np.stack(Ts[:2]), goals=[goal], seed=0)  # compile
             t0 = time.perf_counter()
             batch = eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
@@ -212,7 +239,8 @@ def _main() -> None:
                     t0 = time.perf_counter()
                     q = run(T, k)
                     times.append(time.perf_counter() - t0)
-                    good, clear = score(chain, model, coal_check, q, T, args.margin, args.tol)
+                    good, clear = score(chain, model, coal_check, q, T, args.margin, args.tol,
+                                        other_fk)
                     ok += good
                     if good:
                         clears.append(clear)
@@ -226,7 +254,7 @@ def _main() -> None:
                       f"  median {row['median_ms']:8.3f} ms  p95 {row['p95_ms']:8.3f} ms  "
                       f"smallest clearance "
                       f"{'-' if not clears else f'{min(clears):.4f}'} m", flush=True)
-            results = [score(chain, model, coal_check, q, T, args.margin, args.tol)
+            results = [score(chain, model, coal_check, q, T, args.margin, args.tol, other_fk)
                        for q, T in zip(batch.q, Ts, strict=True)]
             clears = [c for good, c in results if good]
             row = {"robot": name, "scene": scene_name, "solver": "eosma-batch",
