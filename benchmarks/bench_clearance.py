@@ -19,6 +19,9 @@ Solvers:
   checked for clearance, again from another random start until one is clear or
   ``--tries`` ran (MoveIt's way with KDL).
 - ``tracik-reject``: the same with TRAC-IK (pytracik, "Speed", 5 ms, eps 1e-9).
+- ``mink-reject`` (Panda only): mink with ``CollisionAvoidanceLimit`` at margin + 2 mm
+  (``_mink.py``: 100 QP steps at most a start), retried from random starts up to
+  ``--mink-tries`` times.
 
 Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
 fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
@@ -171,8 +174,14 @@ def eosma_reject(chain, model, margin, tries, count):
     return run
 
 
-def peers(name, chain, model, margin, tries, seed, which):
+def peers(name, chain, model, margin, tries, seed, which, scene=None, mink_tries=5):
     out = {}
+    if "mink" in which and name == "panda":
+        from _mink import make_mink
+
+        mink_solve = make_mink(scene, IGNORE[name], margin + 0.002)
+        out["mink-reject"] = rejection(mink_solve, chain, model, margin, mink_tries,
+                                       np.random.default_rng(seed + 3))
     if "rtb" in which:
         from _peers import make_rtb
 
@@ -203,7 +212,8 @@ def _main() -> None:
     p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
     p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
                                                    "narrow"])
-    p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik"])
+    p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik", "mink"])
+    p.add_argument("--mink-tries", type=int, default=5, help="mink's random starts")
     p.add_argument("--no-coal", dest="coal", action="store_false",
                    help="clearance by eosma's CollisionModel only")
     p.add_argument("--json", type=Path)
@@ -226,7 +236,8 @@ def _main() -> None:
                 solvers["eosma-reject"] = eosma_reject(chain, model, args.margin, args.tries,
                                                        len(Ts))
             solvers.update(peers(name, chain, model, args.margin, args.tries,
-                                 int(solver_seed.generate_state(1)[0]), args.peers))
+                                 int(solver_seed.generate_state(1)[0]), args.peers, scene,
+                                 args.mink_tries))
             coal_check = CoalClearance(model) if args.coal else None
             other_fk = pinocchio_fk(name)
             eosma.solve_ik_batch(chain, np.stack(Ts[:2]), goals=[goal], seed=0)  # compile
