@@ -3,7 +3,8 @@
 fingers fixed 4 cm open) in MuJoCo with the scene's obstacles as world geoms; robot–world
 pairs only (self collisions are left to the rejection check). One solve: from ``q0``,
 ``mink.solve_ik`` (daqp, dt = 1, so each step is a full damped Gauss–Newton step under the
-limits) iterated until both pose errors are below 1e-10 or ``iters`` steps ran."""
+limits) iterated until both pose errors are below 1e-10, ``iters`` steps ran or the QP has no
+solution (a start inside an obstacle)."""
 
 from __future__ import annotations
 
@@ -69,7 +70,10 @@ def make_mink(scene, ignore: tuple[str, ...], margin: float, iters: int = 100):
             err = task.compute_error(cfg)
             if np.linalg.norm(err[:3]) < 1e-10 and np.linalg.norm(err[3:]) < 1e-10:
                 break
-            vel = mink.solve_ik(cfg, [task], 1.0, "daqp", damping=1e-12, limits=limits)
+            try:
+                vel = mink.solve_ik(cfg, [task], 1.0, "daqp", damping=1e-12, limits=limits)
+            except mink.NoSolutionFound:  # an infeasible QP (a start in collision): give up
+                break
             cfg.integrate_inplace(vel, 1.0)
         return cfg.q.copy()
 
