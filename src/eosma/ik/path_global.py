@@ -6,13 +6,14 @@ the whole path, for a path on which the greedy pass jumps.
    the greedy answers at poses 0, K/2 and K − 1 pulled away from the joint limits in the null
    space (``PULLS`` × the greedy pass's median step a pose, ``PULL_AT``); tracks of points of
    the self-motion manifold of the greedy answer at poses 0, K/3 and 2K/3 (``FANS``); tracks
-   of uniform random joint vectors solved at 9 evenly spaced poses, 4 at each
-   (``RANDOM_SEEDS``; other branches). Measured against the former 15 seeds at 4 poses
+   of uniform random joint vectors solved at pose 0 (6) and at 8 more evenly spaced poses (4
+   each; ``RANDOM_SEEDS``; other branches). Measured against the former 15 seeds at 4 poses
    (6, 3, 3, 3 at 0, K/3, 2K/3, K − 1) on 1000-pose sine paths (benchmarks/bench_pathwise.py):
    iiwa14 steps over 7° 31 → 10 on 30 paths and 11 → 10 on 10 others, Panda, paper7dof and
    xArm7 unchanged (0, 0, 1 on 30 paths), about 5–10 % more time on iiwa14 (a singular
    crossing, where every track from the first seeds takes the other branch, needs a seed
-   near it).
+   near it); with 4 seeds at pose 0 a free-roll Panda path of tests/goals/test_goal_path.py
+   found no chain from q0 without a reconfiguration, with 6 it did.
 2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
    reconfigurations (a joint step over its limit), then least squared joint motion. With a
    start q0 the first step is from q0.
@@ -48,7 +49,7 @@ from eosma.ik.path_dp import best_chain
 from eosma.kinematics import Chain
 
 FANS = ((0.0, 8, 0.25), (1 / 3, 6, 0.3), (2 / 3, 6, 0.3))  # (where, points each way, step rad)
-RANDOM_SEEDS = tuple((k / 8, 4) for k in range(9))  # (where, count)
+RANDOM_SEEDS = ((0.0, 6), *((k / 8, 4) for k in range(1, 9)))  # (where, count)
 PULLS = (0.25, 0.5, 1.0, 2.0)  # × the median step: tracks pulled away from the limits
 PULL_AT = (0.0, 0.5, 1.0)
 FAN_PULL = 0.0
