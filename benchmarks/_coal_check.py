@@ -9,17 +9,7 @@ import numpy as np
 
 from eosma.collision.place import world_shapes
 from eosma.collision.scene import BOX, CAPSULE, CYLINDER, HALFSPACE, SPHERE
-
-
-def _frame(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """A rotation whose z axis runs from a to b, the centre, and the half-length."""
-    d = b - a
-    length = float(np.linalg.norm(d))
-    z = d / length if length > 0 else np.array([0.0, 0.0, 1.0])
-    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(z, x), z]), 0.5 * (a + b), 0.5 * length
+from eosma.collision.scene_values import segment_frame
 
 
 class CoalClearance:
@@ -51,7 +41,7 @@ class CoalClearance:
         a, b = world_shapes(self.model.chain, geo, q)
         out = []
         for s in range(geo.n_shapes):
-            R, c, half = _frame(a[s], b[s])
+            R, c, half = segment_frame(a[s], b[s])
             shape = (self.coal.Sphere(geo.radius[s]) if half == 0.0
                      else self.coal.Capsule(geo.radius[s], 2.0 * half))
             out.append((shape, self.coal.Transform3s(R, c)))

@@ -19,7 +19,7 @@ import time
 
 import _peers
 import numpy as np
-from bench_goals import exact, pin_fk
+from bench_goals import exact, pin_fk, pin_model
 
 from eosma import goals
 from eosma.ik.pareto import pareto_ik
@@ -29,15 +29,7 @@ def pin_manipulability(name: str):
     """q → Yoshikawa's √det(J Jᵀ) of the tip, by pinocchio (world-aligned frame)."""
     import pinocchio as pin
 
-    urdf, _, tip = _peers.tracik_urdf(name)
-    model = pin.buildModelFromXML(urdf)
-    data = model.createData()
-    frame = model.getFrameId(tip)
-    chain = _peers.get_chain(name)
-    names = [model.names[j] for j in range(1, model.njoints)]
-    index = [model.joints[model.getJointId(n)].idx_q for n in chain.joint_names] \
-        if set(chain.joint_names) <= set(names) else list(range(chain.dof))
-    full = np.zeros(model.nq)
+    model, data, frame, _, index, full = pin_model(name)
 
     def manip(q):
         full[index] = q

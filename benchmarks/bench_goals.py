@@ -43,20 +43,26 @@ from eosma.kinematics._kernels import fk_jacobian
 TOL = 1e-9
 
 
-def pin_fk(name: str):
-    """q → 4×4 pose of the tip by pinocchio, from the same URDF TRAC-IK reads."""
+def pin_model(name: str):
+    """pinocchio's model of the URDF TRAC-IK reads: (model, data, tip frame id, base frame
+    id, the chain's joints' indices in its q, a full q to write into)."""
     import pinocchio as pin
 
     urdf, base, tip = _peers.tracik_urdf(name)
     model = pin.buildModelFromXML(urdf)
-    data = model.createData()
-    frame = model.getFrameId(tip)
-    base_id = model.getFrameId(base)
     chain = _peers.get_chain(name)
     names = [model.names[j] for j in range(1, model.njoints)]
     index = [model.joints[model.getJointId(n)].idx_q for n in chain.joint_names] \
         if set(chain.joint_names) <= set(names) else list(range(chain.dof))
-    full = np.zeros(model.nq)
+    return (model, model.createData(), model.getFrameId(tip), model.getFrameId(base), index,
+            np.zeros(model.nq))
+
+
+def pin_fk(name: str):
+    """q → 4×4 pose of the tip by pinocchio, from the same URDF TRAC-IK reads."""
+    import pinocchio as pin
+
+    model, data, frame, base_id, index, full = pin_model(name)
 
     def fk(q):
         full[index] = q  # joints off the chain (fingers) stay at 0

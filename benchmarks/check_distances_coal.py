@@ -28,6 +28,7 @@ import _support_depth
 
 from eosma.collision._kernels import pair_distances
 from eosma.collision.scene import BOX, CAPSULE, CYLINDER, HALFSPACE, KIND_NAMES, SPHERE
+from eosma.collision.scene_values import segment_frame
 
 
 def _coal_obstacle(kind: int, dims: np.ndarray):
@@ -41,16 +42,6 @@ def _coal_obstacle(kind: int, dims: np.ndarray):
         return coal.Cylinder(dims[0], 2.0 * dims[1])
     return coal.Halfspace(np.array([0.0, 0.0, 1.0]), 0.0)
 
-
-def _frame(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """A pose whose z axis runs from a to b, its centre, and the half-length."""
-    d = b - a
-    length = float(np.linalg.norm(d))
-    z = d / length if length > 0 else np.array([0.0, 0.0, 1.0])
-    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    return np.column_stack([x, np.cross(z, x), z]), 0.5 * (a + b), 0.5 * length
 
 
 def draw(rng: np.random.Generator, kind: int, robot_capsule: bool, n: int):
@@ -82,7 +73,7 @@ def reference(kind: int, ends, radius, pose, dims) -> np.ndarray:
     out = np.empty(len(radius))
     for i in range(len(radius)):
         a, b = ends[i, :3], ends[i, 3:]
-        Rr, c, h = _frame(a, b)
+        Rr, c, h = segment_frame(a, b)
         robot = coal.Sphere(radius[i]) if h == 0.0 else coal.Capsule(radius[i], 2.0 * h)
         res = coal.DistanceResult()
         out[i] = coal.distance(robot, coal.Transform3s(Rr, c), _coal_obstacle(kind, dims[i]),

@@ -13,6 +13,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from eosma.collision.scene_values import segment_frame
+
 
 class CapsuleFit(NamedTuple):
     """A fitted capsule in the mesh's frame: ends ``a``, ``b`` (3,), ``radius``, and the largest
@@ -82,12 +84,7 @@ def _segment_distance(P: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray
 def _surface_points(a: np.ndarray, b: np.ndarray, r: float, n: int = 24) -> np.ndarray:
     """A grid over the capsule's surface: its cylinder and its two half-spheres."""
     d = b - a
-    length = float(np.linalg.norm(d))
-    z = d / length if length > 0.0 else np.array([0.0, 0.0, 1.0])
-    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(helper, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
+    x, y, z = segment_frame(a, b)[0].T
     phi = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
     ring = np.outer(np.cos(phi), x) + np.outer(np.sin(phi), y)
     pts = [a + t * d + r * ring for t in np.linspace(0.0, 1.0, n // 2)]

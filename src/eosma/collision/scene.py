@@ -15,7 +15,13 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from eosma.collision.scene_values import SceneError, _positive, _vector, quaternion_pose
+from eosma.collision.scene_values import (
+    SceneError,
+    _positive,
+    _vector,
+    quaternion_pose,
+    segment_frame,
+)
 
 SPHERE, CAPSULE, BOX, CYLINDER, HALFSPACE = 0, 1, 2, 3, 4
 KIND_NAMES = ("sphere", "capsule", "box", "cylinder", "halfspace")
@@ -83,17 +89,10 @@ class Scene:
         a = _vector(base, 3, f"capsule {name!r}: base")
         b = _vector(tip, 3, f"capsule {name!r}: tip")
         T = quaternion_pose(pose, f"capsule {name!r}: pose")
-        a, b = T[:, :3] @ a + T[:, 3], T[:, :3] @ b + T[:, 3]
-        d = b - a
-        length = float(np.linalg.norm(d))
+        R, centre, half = segment_frame(T[:, :3] @ a + T[:, 3], T[:, :3] @ b + T[:, 3])
         out = np.zeros((3, 4))
-        z = d / length if length > 0.0 else np.array([0.0, 0.0, 1.0])
-        helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        x = np.cross(helper, z)
-        x /= np.linalg.norm(x)
-        out[:, :3] = np.column_stack([x, np.cross(z, x), z])
-        out[:, 3] = 0.5 * (a + b)
-        return self._add(name, CAPSULE, out, (r, 0.5 * length, 0.0))
+        out[:, :3], out[:, 3] = R, centre
+        return self._add(name, CAPSULE, out, (r, half, 0.0))
 
     def add_cylinder(self, name: str, radius: float, height: float,
                      pose: Any = _IDENTITY) -> Scene:
@@ -111,12 +110,8 @@ class Scene:
         norm = float(np.linalg.norm(n))
         if not norm > 0.0:
             raise SceneError(f"halfspace {name!r}: the normal must not be zero")
-        z = n / norm
-        helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-        x = np.cross(helper, z)
-        x /= np.linalg.norm(x)
         pose = np.empty((3, 4))
-        pose[:, :3] = np.column_stack([x, np.cross(z, x), z])
+        pose[:, :3] = segment_frame(np.zeros(3), n)[0]
         pose[:, 3] = _vector(point, 3, f"halfspace {name!r}: point")
         return self._add(name, HALFSPACE, pose, (0.0, 0.0, 0.0))
 

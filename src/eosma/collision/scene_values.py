@@ -61,3 +61,16 @@ def quaternion_pose(pose: Any, what: str) -> np.ndarray:
                   [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
     out[:, 3] = p[:3]
     return out
+
+
+def segment_frame(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """A rotation whose z axis runs from ``a`` to ``b`` (z itself when they meet), the
+    segment's centre and its half-length: the frame of a capsule, a cylinder or a plane's
+    normal."""
+    d = b - a
+    length = float(np.linalg.norm(d))
+    z = d / length if length > 0.0 else np.array([0.0, 0.0, 1.0])
+    helper = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z]), 0.5 * (a + b), 0.5 * length
