@@ -110,7 +110,7 @@ class Panels:
         self._solves.append((now, v.solves))
         done = self._solves[-1][1] - self._solves[0][1]
         span = now - self._solves[0][0]
-        count = f"{v.solves} solve{'' if v.solves == 1 else 's'}"
+        count = f"{v.solves} target move{'' if v.solves == 1 else 's'} solved"
         self.rate.content = (f"{count}; {done / span:.0f} a second while dragging"
                              if span > 0 and done else count)
         self._syncing = True
