@@ -23,6 +23,7 @@ from eosma.collision._primitives import (
     SPHERE,
     _support_gap,
     _unit_or,
+    clip_slab,
     segment_segment,
     to_box,
     to_segment,
@@ -135,17 +136,9 @@ def _depth(a0, a1, a2, b0, b1, b2, R, h):
 def _meets(a0, a1, a2, d0, d1, d2, R, h):
     """Whether a + t·d, t in [0, 1], meets the cylinder: the slab |z| ≤ h clips t, then the
     quadratic ρ(t)² ≤ R² is tested on that interval (at its minimiser, clamped)."""
-    lo, hi = 0.0, 1.0
-    if d2 == 0.0:
-        if abs(a2) > h:
-            return False
-    else:
-        t1, t2 = (-h - a2) / d2, (h - a2) / d2
-        if t1 > t2:
-            t1, t2 = t2, t1
-        lo, hi = max(lo, t1), min(hi, t2)
-        if lo > hi:
-            return False
+    meets, lo, hi = clip_slab(a2, d2, h, 0.0, 1.0)
+    if not meets:
+        return False
     qa = d0 * d0 + d1 * d1
     t = lo if qa == 0.0 else min(max(-(a0 * d0 + a1 * d1) / qa, lo), hi)
     x, y = a0 + t * d0, a1 + t * d1

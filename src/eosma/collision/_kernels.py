@@ -22,6 +22,17 @@ from eosma.kinematics._kernels import REVOLUTE, sincos
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
+def _to_local(T, seg, loc):
+    """loc (6,) ← the segment ``seg`` (two world points, 6,) in the frame of pose T (3×4)."""
+    for e in range(2):
+        x = seg[3 * e] - T[0, 3]
+        y = seg[3 * e + 1] - T[1, 3]
+        z = seg[3 * e + 2] - T[2, 3]
+        for c in range(3):
+            loc[3 * e + c] = T[0, c] * x + T[1, c] * y + T[2, c] * z
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def _body_frames(frames, jtypes, q, F):
     """F[0] = identity, F[i] = M_0·J_1·…·M_{i−1}·J_i (3×4 each)."""
     n = jtypes.shape[0]
@@ -95,12 +106,7 @@ def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind,
         s = checked[i]
         for w in range(W):
             T = wpose[w]
-            for e in range(2):
-                x = P[s, 3 * e] - T[0, 3]
-                y = P[s, 3 * e + 1] - T[1, 3]
-                z = P[s, 3 * e + 2] - T[2, 3]
-                for c in range(3):
-                    loc[3 * e + c] = T[0, c] * x + T[1, c] * y + T[2, c] * z
+            _to_local(T, P[s], loc)
             dist, l0, l1, l2, t = core_distance(wkind[w], loc[0], loc[1], loc[2], loc[3],
                                                 loc[4], loc[5], wdims[w, 0], wdims[w, 1],
                                                 wdims[w, 2])
@@ -159,12 +165,7 @@ def pair_distances(kind, ends, pose, dims, out):
     loc = np.empty(6)
     for i in range(kind.shape[0]):
         T = pose[i]
-        for e in range(2):
-            x = ends[i, 3 * e] - T[0, 3]
-            y = ends[i, 3 * e + 1] - T[1, 3]
-            z = ends[i, 3 * e + 2] - T[2, 3]
-            for c in range(3):
-                loc[3 * e + c] = T[0, c] * x + T[1, c] * y + T[2, c] * z
+        _to_local(T, ends[i], loc)
         dist, l0, l1, l2, t = core_distance(kind[i], loc[0], loc[1], loc[2], loc[3], loc[4],
                                             loc[5], dims[i, 0], dims[i, 1], dims[i, 2])
         out[i, 0] = dist

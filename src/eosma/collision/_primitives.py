@@ -177,22 +177,24 @@ def to_box(a0, a1, a2, b0, b1, b2, e0, e1, e2):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
+def clip_slab(a, d, e, lo, hi):
+    """The part of [lo, hi] where a + t·d lies in the slab |x| ≤ e: (meets, lo, hi)."""
+    if d == 0.0:
+        return not abs(a) > e, lo, hi  # (NaN meets, as the tests' comparisons had it)
+    t1, t2 = (-e - a) / d, (e - a) / d
+    if t1 > t2:
+        t1, t2 = t2, t1
+    lo, hi = max(lo, t1), min(hi, t2)
+    return not lo > hi, lo, hi
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inner=True)
 def _clips_box(a0, a1, a2, d0, d1, d2, e0, e1, e2):
     """Whether a + t·d, t in [0, 1], meets the box (slab clipping)."""
     lo, hi = 0.0, 1.0
     for k in range(3):
-        ak = (a0, a1, a2)[k]
-        dk = (d0, d1, d2)[k]
-        ek = (e0, e1, e2)[k]
-        if dk == 0.0:
-            if abs(ak) > ek:
-                return False
-            continue
-        t1, t2 = (-ek - ak) / dk, (ek - ak) / dk
-        if t1 > t2:
-            t1, t2 = t2, t1
-        lo, hi = max(lo, t1), min(hi, t2)
-        if lo > hi:
+        meets, lo, hi = clip_slab((a0, a1, a2)[k], (d0, d1, d2)[k], (e0, e1, e2)[k], lo, hi)
+        if not meets:
             return False
     return True
 
