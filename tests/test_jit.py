@@ -199,9 +199,10 @@ def test_the_goal_solver_compiles_once_for_single_solves_batches_and_paths(tmp_p
             solve_ik(arm, arm.fk(arm.random_q(rng)), goals=[goals.Manipulability()], seed=0)
             solve_ik_batch(arm, P, goals=down, seed=0)
             solve_path(arm, P, q0=arm.random_q(rng), goals=down, seed=0)
-        kernels = (goal_solver.solve_goals, goal_solver.solve_goals_global, goal_lm.descend,
-                   goal_lm.converge_goals, table.constraint_rows, table.cost_terms)
+        kernels = (goal_solver.solve_one, goal_solver.solve_goals, goal_solver.solve_goals_global,
+                   goal_lm.descend, goal_lm.converge_goals, table.constraint_rows,
+                   table.cost_terms)
         print(*(len(k.signatures) for k in kernels))
     """
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    assert _run(code, env) == "1 1 1 1 1 1"
+    assert _run(code, env) == "1 1 1 1 1 1 1"

@@ -1,7 +1,8 @@
 """Each goal kind's compiled rows and costs against finite differences, on random joints of
-three arms: where a Jacobian or gradient is exact (positions, cone excesses, costs), to 1e-5
-relative; where it is the Gauss–Newton model of a rotation vector (no cone), its prediction
-of a small step near the goal."""
+three arms: where a Jacobian or gradient is exact (positions, costs), to 1e-5 relative; for
+cones, the excess's own derivative (the rows' Jacobian along the error's axis); where it is
+the Gauss–Newton model of a rotation vector (no cone), its prediction of a small step near
+the goal."""
 
 from __future__ import annotations
 
@@ -46,13 +47,17 @@ def _fd_rows(arm, table, m, q, h=1e-6):
 
 def _exact_goals(arm, rng, q):
     """Goals whose rows have exact Jacobians at q: positions (world and tool boxes, some rows
-    outside), and orientation and axis cones that q misses."""
+    outside)."""
     T = arm.fk(q)
-    other = arm.fk(arm.random_q(rng))
     p = T[:3, 3] + rng.uniform(-0.2, 0.2, 3)
     return [goals.Position(p), goals.Position(p, box=[0.05, 0.0, 0.3]),
-            goals.Position(p, box=[0.01, 0.2, 0.0], frame="tool"),
-            goals.Orientation(other[:3, :3], cone=0.05),
+            goals.Position(p, box=[0.01, 0.2, 0.0], frame="tool")]
+
+
+def _cone_goals(arm, rng):
+    """Orientation and axis cones that random joints mostly miss."""
+    other = arm.fk(arm.random_q(rng))
+    return [goals.Orientation(other[:3, :3], cone=0.05),
             goals.Axis(rng.normal(size=3), rng.normal(size=3), cone=0.1)]
 
 
@@ -69,6 +74,33 @@ def test_exact_rows_match_finite_differences(name):
             active = np.abs(e) > 1e-6  # a hinge row at its kink has no derivative
             np.testing.assert_allclose(Je[active], _fd_rows(arm, table, m, q)[active],
                                        rtol=1e-5, atol=1e-7, err_msg=repr(g))
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_cone_rows_follow_the_excess(name):
+    """A cone's rows are the turn by the excess, (θ − cone)·û, and zero inside; their Jacobian
+    along û is the excess's derivative: −∂(θ − cone)/∂q = ûᵀ·Je, by central differences."""
+    arm = get_robot(name)
+    rng = np.random.default_rng(9)
+    outside = 0
+    for _ in range(10):
+        q = arm.random_q(rng)
+        for g in _cone_goals(arm, rng):
+            table = goal_table([g], arm.lower, arm.upper)
+            e, Je, worst = _rows(arm, table, 3, q)
+            assert np.linalg.norm(e) == pytest.approx(worst, rel=1e-12, abs=1e-15), g
+            if worst < 1e-3:
+                assert not Je.any(), g  # inside the cone: no rows
+                continue
+            outside += 1
+            u = e / worst
+            fd = np.empty(arm.dof)
+            for j in range(arm.dof):
+                dq = np.zeros(arm.dof)
+                dq[j] = 1e-6
+                fd[j] = -(_rows(arm, table, 3, q + dq)[2] - _rows(arm, table, 3, q - dq)[2]) / 2e-6
+            np.testing.assert_allclose(u @ Je, fd, rtol=1e-5, atol=1e-7, err_msg=repr(g))
+    assert outside >= 15
 
 
 @pytest.mark.parametrize("name", ARMS)

@@ -36,6 +36,7 @@ from functools import lru_cache
 import numpy as np
 
 from eosma.checks import Param
+from eosma.collision.distance import NO_COLLISION
 from eosma.ik import goal_solver as gs
 from eosma.ik._solver import (
     FROM_GLOBAL,
@@ -52,8 +53,8 @@ from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
-from eosma.objectives.goals.clearance import clearance_of, collision_arrays
-from eosma.objectives.goals.layout import PLACING, TURNING
+from eosma.objectives.goals.clearance import clearance_of
+from eosma.objectives.goals.layout import PLACING, POSE, TURNING
 
 NAME = "EOSMA-LM"
 STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
@@ -129,10 +130,12 @@ def report(goals: tuple[kinds.Goal, ...], values: np.ndarray, tol: float) -> lis
     for g, (a, b) in zip(goals, values.tolist(), strict=True):
         if g.is_cost:
             out.append(GoalValue(g, a, None, (a,)))
+        elif g.kind == POSE:
+            worst = max(a, b) if math.isfinite(a) and math.isfinite(b) else math.inf
+            out.append(GoalValue(g, worst, worst <= tol, (a, b)))
         else:
-            errors = (a, b) if g.kind == kinds.Pose.kind else (a,)
-            worst = max(errors) if all(map(math.isfinite, errors)) else math.inf
-            out.append(GoalValue(g, worst, worst <= tol, errors))
+            worst = a if math.isfinite(a) else math.inf
+            out.append(GoalValue(g, worst, worst <= tol, (a,)))
     return out
 
 
@@ -162,26 +165,25 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
     """EOSMA-LM on ``goals`` (and the target's constraint); ``time_s`` is set by the
     caller."""
     listed = goal_list(chain, target, goals, mode, q_ref)
-    coll = collision_arrays(chain, listed)
+    clearance = clearance_of(listed)
+    coll = NO_COLLISION if clearance is None else clearance.arrays(chain)
     starts = STARTS if starts is None else int(_STARTS.check(starts, "max_failures"))
     exact = EXACT_SOLUTIONS if exact is None else int(_EXACT.check(exact, "exact_solutions"))
     table = kinds.goal_table(listed, chain.lower, chain.upper)
-    m = kinds.row_count(listed)
     has_costs = any(g.is_cost for g in listed)
     start = joint_rows(chain, x0 if x0 is not None else q_ref, "x0")
     root, seed_value = root_words(seed)
     q, stats = np.empty(chain.dof), np.zeros(gs.N_STATS)
     errors = np.zeros((len(listed), 2))
-    args = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, coll, m,
-            has_costs, tol)
+    head = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, *coll, tol)
     t0 = time.perf_counter()
-    gs.solve_goals(*args, start[0] if start.shape[0] else start.ravel(), named(chain), root, 0,
-                   _budget(starts, exact, 0, DESCENDED), q, stats, errors)
+    gs.solve_one(*head, start[0] if start.shape[0] else start.ravel(), named(chain), root,
+                 _budget(starts, exact, 0, DESCENDED), q, stats, errors)
     reached = int(stats[STATUS]) != NOT_REACHED
     global_starts = COST_GLOBAL_STARTS if has_costs and reached else GLOBAL_STARTS
     if global_starts and (has_costs or not reached):
-        gs.solve_goals_global(*args, root, 0, _budget(starts, exact, global_starts, DESCENDED),
-                              q, stats, errors)
+        gs.solve_one_global(*head, root, _budget(starts, exact, global_starts, DESCENDED), q,
+                            stats, errors)
     kernel_time = time.perf_counter() - t0
     values = report(listed, errors, tol)
     within = bool(stats[WITHIN])
@@ -192,7 +194,8 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         reason = f"every constraint within {tol:g} (from {_FROM[int(stats[STATUS])]})"
         if has_costs:
             reason += f"; the least cost of {found} exact solution{'s' * (found != 1)}"
-    dmin, pair = closest_pair(listed, chain, errors, stats[gs.CLOSEST])
+    dmin, pair = (None, None) if clearance is None else \
+        closest_pair(listed, chain, errors, stats[gs.CLOSEST])
     if not success:
         worst = max((v for v in values if v.holds is False), key=lambda v: v.value)
         reason = why_not(worst, dmin, pair, attempts, tol)

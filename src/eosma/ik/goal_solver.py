@@ -22,6 +22,7 @@ import numpy as np
 
 from eosma._jit import njit, prange
 from eosma._loops import clip_vec, copy_vec, stable_argsort
+from eosma.collision.distance import CollisionArrays
 from eosma.ik._solver import (
     _EOSMA_PARAMS,
     ATTEMPTS,
@@ -269,6 +270,28 @@ def _table_shape(table):
         if kind == POSTURE or kind == LIMIT_MARGIN or kind == MANIPULABILITY:
             has_costs = True
     return stacked_rows(table), has_costs
+
+
+@njit(cache=True, error_model="numpy")
+def solve_one(frames, jtypes, lb, ub, table, body, ends, radius, checked, pairs, kind, pose,
+              dims, tol, x0, named, root, budget, q_out, stats, errors):
+    """:func:`solve_goals` on one target from Python (index 0), the collision record given
+    as its eight arrays (numba types a NamedTuple argument anew on each call, 6–8 µs; arrays
+    take its fast path) and m, has_costs read off the table."""
+    coll = CollisionArrays(body, ends, radius, checked, pairs, kind, pose, dims)
+    m, has_costs = _table_shape(table)
+    solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, x0, named, root, 0,
+                budget, q_out, stats, errors)
+
+
+@njit(cache=True, error_model="numpy")
+def solve_one_global(frames, jtypes, lb, ub, table, body, ends, radius, checked, pairs, kind,
+                     pose, dims, tol, root, budget, q_out, stats, errors):
+    """:func:`solve_goals_global` after :func:`solve_one`, its arguments given alike."""
+    coll = CollisionArrays(body, ends, radius, checked, pairs, kind, pose, dims)
+    m, has_costs = _table_shape(table)
+    solve_goals_global(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, root, 0,
+                       budget, q_out, stats, errors)
 
 
 @njit(cache=True, error_model="numpy", parallel=True)

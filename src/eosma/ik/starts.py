@@ -56,8 +56,11 @@ def check_turns(chain: Chain, q: np.ndarray, name: str) -> None:
     turn outside its joint's limits (degrees passed as radians, or junk), naming the row, the
     joint (from 1), the value and the limits. NaN passes (the caller's check names it)."""
     rows = q.reshape(-1, chain.dof)
-    with np.errstate(invalid="ignore"):
-        wild = (rows < chain.lower - FULL_TURN) | (rows > chain.upper + FULL_TURN)
+    if rows.shape[0] == 1 and all(  # one vector: Python floats beat NumPy's calls here
+            not (v < lo - FULL_TURN or v > hi + FULL_TURN) for v, lo, hi
+            in zip(rows[0].tolist(), chain.lower.tolist(), chain.upper.tolist(), strict=True)):
+        return
+    wild = (rows < chain.lower - FULL_TURN) | (rows > chain.upper + FULL_TURN)  # NaN: False
     if not wild.any():
         return
     i, j = (int(k) for k in np.argwhere(wild)[0])

@@ -41,7 +41,8 @@ def check_goals(goals) -> tuple[Goal, ...]:
     kinds for anything else."""
     if isinstance(goals, Goal):
         return (goals,)
-    if not isinstance(goals, Sequence) or isinstance(goals, str):
+    if type(goals) is not list and type(goals) is not tuple and (  # ABC checks are slow
+            not isinstance(goals, Sequence) or isinstance(goals, str)):
         raise TypeError(f"goals must be a goal or a list of goals, got {type(goals).__name__}")
     for g in goals:
         if not isinstance(g, Goal):
@@ -54,8 +55,8 @@ def goal_table(goals: Sequence[Goal], lower: np.ndarray, upper: np.ndarray) -> n
     """The read-only (G, width(n)) table of ``goals`` for an arm with these limits."""
     n = lower.shape[0]
     table = np.zeros((len(goals), width(n)))
-    for k, g in enumerate(goals):
-        table[k] = g.encode(n, lower, upper)
+    for row, g in zip(table, goals, strict=True):
+        g.encode_into(row, n, lower, upper)
     table.setflags(write=False)
     return table
 

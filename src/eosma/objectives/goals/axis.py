@@ -4,8 +4,10 @@ about it free (BioIK's Direction, Drake's orientation cone about an axis).
 With a = R·local_axis and d the direction, the error is θ = atan2(‖a × d‖, a·d). Rows: with
 no cone, the rotation vector θ·û (û = a × d / ‖a × d‖) that turns a onto d (3 rows), Jacobian
 P_a·J_ω, P_a = I − a·aᵀ: a turn about a itself moves nothing, so the roll stays in the null
-space; with a cone, one row θ − cone (0 inside), Jacobian ûᵀ·J_ω. Opposite axes (θ = π) take
-û normal to a, so the rows never vanish away from the goal.
+space; with a cone, the turn by the excess only, (θ − cone)·û (zero rows inside), with the
+same Jacobian (three rows reach the goal from more starts than one scalar row θ − cone: see
+:mod:`~eosma.objectives.goals.orientation`). Opposite axes (θ = π) take û normal to a, so the
+rows never vanish away from the goal.
 """
 
 from __future__ import annotations
@@ -94,16 +96,13 @@ def alignment_rows(a, theta, w, half, V, e, Je, r):
                 Je[r + k, j] = V[k, j] - a[k] * av
         return theta
     excess = max(theta - half, 0.0)
-    e[r] = excess
-    e[r + 1] = 0.0
-    e[r + 2] = 0.0
+    scale = excess / theta if excess > 0.0 else 0.0
+    for k in range(3):  # the turn by the excess towards d, as with no cone
+        e[r + k] = scale * w[k]
     for j in range(n):
-        s = 0.0
-        if excess > 0.0:
-            s = (w[0] * V[0, j] + w[1] * V[1, j] + w[2] * V[2, j]) / theta
-        Je[r, j] = s
-        Je[r + 1, j] = 0.0
-        Je[r + 2, j] = 0.0
+        av = a[0] * V[0, j] + a[1] * V[1, j] + a[2] * V[2, j]
+        for k in range(3):
+            Je[r + k, j] = V[k, j] - a[k] * av if excess > 0.0 else 0.0
     return excess
 
 

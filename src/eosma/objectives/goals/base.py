@@ -55,10 +55,15 @@ class Goal:
     def encode(self, n: int, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
         """This goal's table row for an n-joint arm with those limits."""
         row = np.zeros(width(n))
+        self.encode_into(row, n, lower, upper)
+        return row
+
+    def encode_into(self, row: np.ndarray, n: int, lower: np.ndarray,
+                    upper: np.ndarray) -> None:
+        """Write this goal's table row into ``row`` (zeros, width(n))."""
         row[KIND] = self.kind
         row[WEIGHT] = getattr(self, "weight", 1.0)
         self._fill(row, n, lower, upper)
-        return row
 
     def _fill(self, row: np.ndarray, n: int, lower: np.ndarray, upper: np.ndarray) -> None:
         """Write the kind's numbers into ``row`` (FLAG and from P0, or VEC)."""
