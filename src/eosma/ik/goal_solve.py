@@ -24,6 +24,17 @@ Costs against the best of 200 exact solutions from random starts (``MULTISTART-L
 seeds), 12 Panda poses, LimitMargin: 4 full walks of 32 solutions ended at 0.95–0.997 of it
 on 2 poses (the best branch's solutions were not among the 4 least costly before walking);
 16 short walks and 2 full ones reach at least it on all 12.
+
+How far the walks go (``/tmp``-style A/B, 30 random exact poses each of the Panda and the
+iiwa14, Manipulability and LimitMargin, the rules alternated pose by pose on a busy 2-core
+machine, against the best of 200 random exact solutions): :data:`DESCENT_STEPS` 25 instead of
+100 (16 walks of 6 steps and 2 of 25, instead of 25 and 100) left the share of poses at
+least that best (at 1e-6 relative) unchanged in all four cases (100, 93.3, 96.7 and 93.3 %;
+the mean value ratio equal to 1e-6) and cut the median call by 15–40 % (Panda
+Manipulability 19.5 → 11.9 ms under that load, 6.1 → 3.8 ms on a quieter machine). At 1e-9
+relative one case fell (iiwa14 Manipulability 93.3 → 86.7 %: two walks stopped within 1e-6
+of the optimum). LimitMargin's misses (min ratio 0.85) are branches the 32 solutions did not
+reach; a start at the middle of the limits did not find them either.
 """
 
 from __future__ import annotations
@@ -61,7 +72,7 @@ STARTS = 78  # random starts at most (EOSMA-LM's max_failures)
 EXACT_SOLUTIONS = 32  # with costs: exact solutions collected
 DESCENDED = 16  # of which the least costly walk down the costs (the best 2 to the end)
 LM_STEPS = 30
-DESCENT_STEPS = 100
+DESCENT_STEPS = 25  # the finalists' walk; the 16 first walks take a quarter (see above)
 GLOBAL_STARTS = 20  # EOSMA runs when no start reached the constraints (EOSMA-LM's budget)
 COST_GLOBAL_STARTS = 0  # EOSMA runs beside the exact solutions of random starts, with costs
 GLOBAL_POP, GLOBAL_ITERS, LONG_LM_STEPS = 20, 30, 300
