@@ -21,7 +21,10 @@ from eosma.ik.goal_solve import (
     _FROM,
     COST_GLOBAL_STARTS,
     DESCENDED,
+    DESCENT_STEPS,
+    EXACT_SOLUTIONS,
     GLOBAL_STARTS,
+    STARTS,
     _budget,
     goal_list,
 )
@@ -139,8 +142,9 @@ def tables(chain: Chain, targets, goals, mode, q_ref) -> tuple[np.ndarray, list[
 
 def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None, x0=None,
                 q_ref=None, max_failures=None, exact_solutions=None,
-                on_progress=None) -> IKBatchResult:
-    """EOSMA-LM on goals for every row (see the module text)."""
+                on_progress=None, descent: int = DESCENT_STEPS) -> IKBatchResult:
+    """EOSMA-LM on goals for every row (see the module text), the finalists of a cost solve
+    walking ``descent`` steps."""
     t0 = time.perf_counter()
     tol, max_failures, _ = _check(tol, max_failures, NULL_GAIN)
     m_rows = None if targets is None else len(as_pose_rows(targets)[0])
@@ -151,8 +155,8 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
     m = table.shape[0]
     X0 = joint_rows(chain, x0 if x0 is not None else q_ref, "x0", m)
     root, seed_value = root_words(seed)
-    starts = 78 if max_failures is None else int(max_failures)
-    exact = 32 if exact_solutions is None else int(exact_solutions)
+    starts = STARTS if max_failures is None else int(max_failures)
+    exact = EXACT_SOLUTIONS if exact_solutions is None else int(exact_solutions)
     has_costs = any(cost)
     Q = np.full((m, chain.dof), np.nan)
     S = np.zeros((m, gs.N_STATS))
@@ -162,7 +166,8 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
         part = slice(start, min(start + BATCH_CHUNK, m))
         x0_part = X0[part] if X0.shape[0] > 1 else X0
         gs.solve_goals_many(*args, table[part], coll, tol, x0_part, named(chain), root, start,
-                            _budget(starts, exact, 0, DESCENDED), Q[part], S[part], E[part])
+                            _budget(starts, exact, 0, DESCENDED, descent), Q[part], S[part],
+                            E[part])
         if on_progress is not None:
             on_progress(part.stop, m)
     ok_target = np.array([b is None for b in bad])
@@ -172,8 +177,8 @@ def solve_batch(chain: Chain, targets, goals, *, mode=None, seed=None, tol=None,
         pending = np.flatnonzero(rows & ok_target)
         if pending.size and global_starts:
             gs.solve_goals_pending(*args, table, coll, tol, root, 0,
-                                   _budget(starts, exact, global_starts, DESCENDED), pending,
-                                   Q, S, E)
+                                   _budget(starts, exact, global_starts, DESCENDED, descent),
+                                   pending, Q, S, E)
     first = np.array(cost) | (np.arange(len(labels)) == column)  # a Clearance's: its error
     values = np.where(first[None, :], E[:, :, 0], E.max(axis=2))
     holds = (values <= tol) | np.array(cost)[None, :]

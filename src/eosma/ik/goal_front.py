@@ -27,6 +27,10 @@ from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
 
 POINTS = 24
+# the walks' steps (goal_solve's default is 25): on 20 Panda fronts (Manipulability against
+# Displacement) 25 steps left three fronts with fewer members than 100 steps (5 against 52,
+# 24 against 36, 28 against 54) for a median 0.22 s against 0.31 s a front
+DESCENT_STEPS = 100
 
 
 @dataclass
@@ -70,7 +74,7 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
     ends = solve_batch(chain, targets * 2 if targets else None,
                        [[*constraints, pair[0], pair[1].weighted(1e-12)],
                         [*constraints, pair[0].weighted(1e-12), pair[1]]], seed=seed, tol=tol,
-                       mode=mode)
+                       mode=mode, descent=DESCENT_STEPS)
     if not ends.success.all():
         raise ValueError(f"no exact solution of the constraints: {ends.reason[0]}")
     sign = np.array([-1.0 if c.sense == "max" else 1.0 for c in pair])
@@ -81,7 +85,7 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
     rows = [[*constraints, pair[0].weighted(max(wi, 1e-12) / spread[0]),
              pair[1].weighted(max(1.0 - wi, 1e-12) / spread[1])] for wi in w]
     res = solve_batch(chain, targets * points if targets else None, rows, seed=seed, tol=tol,
-                      mode=mode)
+                      mode=mode, descent=DESCENT_STEPS)
     found_q, found_f, found_w = ([res.q[res.success]], [_values(res)[res.success][:, -2:]],
                                  [w[res.success]])
     for end, order in ((0, range(points)), (1, range(points - 1, -1, -1))):
@@ -89,7 +93,7 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
         for i in order:
             walk = goal_solve.solve(chain, target, rows[i], mode=mode, seed=seed,
                                     tol=res.settings["tol"], x0=prev, q_ref=None, starts=1,
-                                    exact=1)
+                                    exact=1, descent=DESCENT_STEPS)
             if walk.success and walk.goals is not None:
                 prev = walk.q
                 found_q.append(walk.q[None])

@@ -123,10 +123,11 @@ def goal_list(chain: Chain, target, goals, mode: str | None, q_ref) -> tuple[kin
 
 
 @lru_cache(maxsize=64)
-def _budget(starts: int, exact: int, global_starts: int, descended: int) -> np.ndarray:
+def _budget(starts: int, exact: int, global_starts: int, descended: int,
+            descent: int = DESCENT_STEPS) -> np.ndarray:
     budget = np.zeros(gs.N_BUDGET, dtype=np.int64)
     budget[gs.B_STARTS], budget[gs.B_EXACT] = starts, exact
-    budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, DESCENT_STEPS
+    budget[gs.B_STEPS], budget[gs.B_DESCENT] = LM_STEPS, descent
     budget[gs.B_DESCENDED] = descended
     budget[gs.B_GLOBAL], budget[gs.B_POP] = global_starts, GLOBAL_POP
     budget[gs.B_ITERS], budget[gs.B_LONG_STEPS] = GLOBAL_ITERS, LONG_LM_STEPS
@@ -172,9 +173,10 @@ def why_not(value: GoalValue, dmin, pair, attempts: int, tol: float) -> str:
 
 
 def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
-          starts: int | None = None, exact: int | None = None) -> IKResult:
-    """EOSMA-LM on ``goals`` (and the target's constraint); ``time_s`` is set by the
-    caller."""
+          starts: int | None = None, exact: int | None = None,
+          descent: int = DESCENT_STEPS) -> IKResult:
+    """EOSMA-LM on ``goals`` (and the target's constraint), the finalists walking ``descent``
+    steps; ``time_s`` is set by the caller."""
     listed = goal_list(chain, target, goals, mode, q_ref)
     clearance = clearance_of(listed)
     coll = NO_COLLISION if clearance is None else clearance.arrays(chain)
@@ -189,12 +191,12 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
     head = (chain.frames, chain.joint_types, chain.lower, chain.upper, table, *coll, tol)
     t0 = time.perf_counter()
     gs.solve_one(*head, start[0] if start.shape[0] else start.ravel(), named(chain), root,
-                 _budget(starts, exact, 0, DESCENDED), q, stats, errors)
+                 _budget(starts, exact, 0, DESCENDED, descent), q, stats, errors)
     reached = int(stats[STATUS]) != NOT_REACHED
     global_starts = COST_GLOBAL_STARTS if has_costs and reached else GLOBAL_STARTS
     if global_starts and (has_costs or not reached):
-        gs.solve_one_global(*head, root, _budget(starts, exact, global_starts, DESCENDED), q,
-                            stats, errors)
+        gs.solve_one_global(*head, root, _budget(starts, exact, global_starts, DESCENDED,
+                                                 descent), q, stats, errors)
     kernel_time = time.perf_counter() - t0
     values = report(listed, errors, tol)
     within = bool(stats[WITHIN])
@@ -222,7 +224,7 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         kernel_time_s=kernel_time, compiled=True,
         settings={"method": NAME, "mode": "goals", "tol": tol, "max_failures": starts,
                   "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,
-                  "descent_steps": DESCENT_STEPS, "global_starts": global_starts,
+                  "descent_steps": descent, "global_starts": global_starts,
                   "goals": [g.label for g in listed]},
         found_from=_FROM.get(int(stats[STATUS]), ""), goals=values, min_distance=dmin,
         closest=pair)
