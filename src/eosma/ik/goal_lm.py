@@ -16,7 +16,17 @@ from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, P0
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
 
-_LAMBDA0 = 1e-2
+# The rows' damping λ² + ERROR_DAMPING·‖e‖², from λ = LAMBDA0: Sugihara's error-dependent
+# damping (IEEE T-RO 27(5), 2011: large far from the goal, vanishing at it, so the last steps
+# stay Gauss–Newton). Measured on 300 random targets of each of the Panda, iiwa14, xArm7 and
+# UR5, four constraint sets (position + axis, box + cone, tool box + axis cone, position +
+# look-at), against λ = 1e-2 with no error term: the mean LM iterations per solve fell by
+# 4–38 % in all 16 cases (Panda position + axis 27.7 → 17.3, UR5 position + axis 58.7 →
+# 47.7), every target still solved. Of the variants tried on the Panda (ERROR_DAMPING 0.03,
+# 0.05, 0.1, 0.3; LAMBDA0 1e-2, 1e-1), 0.1 with 1e-1 took the fewest.
+LAMBDA0 = 1e-1
+ERROR_DAMPING = 0.1
+_LAMBDA0_CLEAR = 1e-2  # λ when the Clearance's rows join (the rows then hold to tol)
 _LAMBDA_MAX = 1e6
 _STEP0, _STEP_MAX, _STEP_MIN = 0.1, 0.5, 1e-9  # descent steps, rad
 _CORRECTION_STEPS = 20
@@ -86,7 +96,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
     cost = 0.0
     for r in range(m):
         cost += e[r] * e[r]
-    lam = _LAMBDA0
+    lam = LAMBDA0
     it = 0
     limit = max_iter
     while True:
@@ -99,18 +109,19 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
             if viol <= tol or not worst <= tol:  # clear, or the rows not reached
                 break
             limit = it + max_iter
-            lam = _LAMBDA0
+            lam = _LAMBDA0_CLEAR
         it += 1
         for j in range(n):
             free[j] = True
-        if not _normal_step(Je, e, m, lam * lam, free, N, dq):
+        damping = lam * lam + ERROR_DAMPING * cost
+        if not _normal_step(Je, e, m, damping, free, N, dq):
             break
         blocked = False
         for j in range(n):
             if (q[j] <= lb[j] and dq[j] < 0.0) or (q[j] >= ub[j] and dq[j] > 0.0):
                 free[j] = False
                 blocked = True
-        if blocked and not _normal_step(Je, e, m, lam * lam, free, N, dq):
+        if blocked and not _normal_step(Je, e, m, damping, free, N, dq):
             break
         if count > 0:
             project(dq, N, free, G, d, idx, count, margin + 0.5 * BAND, 1.0 / (1.0 + lam),
@@ -258,26 +269,33 @@ def best_turns(jtypes, q, lb, ub, table, T, J, g):
     """The cheapest full-turn copy of the exact solution q (in place), joint by joint: a
     revolute joint whose range spans more than a turn reaches the same pose at q_j + 2πk, and
     no walk moves it there, so each such k inside the limits is tried, the joints in order,
-    each keeping the k of least cost (exact for LimitMargin, Posture and Displacement, which
-    part by joint; Manipulability and the constraints do not change). T, J: q's FK and
-    Jacobian, the same for every copy. Returns the cost (sharpness 0: the true one)."""
+    each keeping the k of least cost, in passes until one changes nothing (LimitMargin's
+    smallest margin moves to another joint as one turns: a joint that did not bind in one
+    pass may in the next). Exact for Posture and Displacement, which part by joint;
+    Manipulability and the constraints do not change. T, J: q's FK and Jacobian, the same for
+    every copy. Returns the cost (sharpness 0: the true one)."""
     c = cost_terms(table, q, T, J, lb, ub, g, 0.0)
     turn = 2.0 * np.pi
-    for j in range(q.shape[0]):
-        if jtypes[j] != REVOLUTE or ub[j] - lb[j] <= turn:
-            continue
-        base = q[j]
-        best = base
-        for k in range(int(np.ceil((lb[j] - base) / turn)),
-                       int(np.floor((ub[j] - base) / turn)) + 1):
-            if k == 0:
+    for _ in range(q.shape[0]):
+        changed = False
+        for j in range(q.shape[0]):
+            if jtypes[j] != REVOLUTE or ub[j] - lb[j] <= turn:
                 continue
-            q[j] = base + k * turn
-            if not lb[j] <= q[j] <= ub[j]:
-                continue
-            c_k = cost_terms(table, q, T, J, lb, ub, g, 0.0)
-            if c_k < c:
-                c = c_k
-                best = q[j]
-        q[j] = best
+            base = q[j]
+            best = base
+            for k in range(int(np.ceil((lb[j] - base) / turn)),
+                           int(np.floor((ub[j] - base) / turn)) + 1):
+                if k == 0:
+                    continue
+                q[j] = base + k * turn
+                if not lb[j] <= q[j] <= ub[j]:
+                    continue
+                c_k = cost_terms(table, q, T, J, lb, ub, g, 0.0)
+                if c_k < c:
+                    c = c_k
+                    best = q[j]
+            q[j] = best
+            changed = changed or best != base
+        if not changed:
+            break
     return c

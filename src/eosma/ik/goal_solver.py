@@ -127,7 +127,8 @@ def _walk_pool(frames, jtypes, lb, ub, table, coll, m, tol, budget, pool, pool_c
     """The walks of the exact solutions in ``pool``: the ``budget[B_DESCENDED]`` least costly
     walk a quarter of ``budget[B_DESCENT]`` steps each (LimitMargin's stand-in unsharpened:
     they only rank), then the :data:`FINALISTS` best of those walk on for
-    ``budget[B_DESCENT]`` more and are polished; the least costly goes to q_out. Returns its
+    ``budget[B_DESCENT]`` more, are polished and take their cheapest full-turn copy again
+    (:func:`~eosma.ik.goal_lm.best_turns`); the least costly goes to q_out. Returns its
     start's kind."""
     walked = min(found, budget[B_DESCENDED])
     order = stable_argsort(pool_cost[:found])
@@ -141,12 +142,17 @@ def _walk_pool(frames, jtypes, lb, ub, table, coll, m, tol, budget, pool, pool_c
     best = np.inf
     status = NOT_REACHED
     ranked = stable_argsort(c)
+    T = np.empty((3, 4))
+    J = np.empty((6, q_out.shape[0]))
+    g = np.empty(q_out.shape[0])
     for u in range(min(walked, FINALISTS)):
         t = ranked[u]
-        cost, evals = descend(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
-                              budget[B_DESCENT], errors, True)
+        _, evals = descend(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
+                           budget[B_DESCENT], errors, True)
         stats[NFEV] += evals + _polish(frames, jtypes, W[t], lb, ub, table, coll, m, tol,
                                        errors)
+        fk_jacobian(frames, jtypes, W[t], T, J)  # the walk may have moved the binding joint
+        cost = best_turns(jtypes, W[t], lb, ub, table, T, J, g)
         if cost < best:
             best = cost
             copy_vec(q_out, W[t])
