@@ -104,6 +104,7 @@ def solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, x0, name
                 copy_vec(q_out, q)
             continue
         if not has_costs:
+            stats[NFEV] += _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors)
             copy_vec(q_out, q)
             status = kind
             found = 1
@@ -162,10 +163,12 @@ def _walk_pool(frames, jtypes, lb, ub, table, coll, m, tol, budget, pool, pool_c
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors):
-    """A walked solution holds to tol but, its last correction stopped at tol, only just: a
-    few LM steps towards 1e-3·tol take it well inside, where another FK of the same arm
-    (pinocchio's differs from eosma's by ~1e-11) reads it within tol too. Returns the steps
-    (q moves by about tol, the cost by less)."""
+    """An exact solution holds to tol but, its last step having stopped at tol, maybe only
+    just (a walked one; or an LM start: 2 of 1200 Panda and iiwa14 constraint solves ended at
+    9.7–9.98e-10 rad, which pinocchio's FK read as over 1e-9): a few LM steps towards
+    1e-3·tol take it well inside, where another FK of the same arm (pinocchio's differs from
+    eosma's by ~1e-11) reads it within tol too; none when it is there already. Returns the
+    steps (q moves by about tol, a cost by less)."""
     trial = q.copy()
     worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, coll, m, 1e-3 * tol, 10,
                                errors)
@@ -255,8 +258,8 @@ def solve_goals_global(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, r
             best_turns(jtypes, q, lb, ub, table, T, J, g)
             cost, evals = descend(frames, jtypes, q, lb, ub, table, coll, m, tol,
                                   budget[B_DESCENT], errors, True)
-            stats[NFEV] += evals + _polish(frames, jtypes, q, lb, ub, table, coll, m, tol,
-                                           errors)
+            stats[NFEV] += evals
+        stats[NFEV] += _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors)
         if found == 0 or cost < best:
             best = cost
             copy_vec(q_out, q)
