@@ -163,3 +163,24 @@ def test_kinks_are_the_largest_steps_over_the_factor_apart_and_capped():
     assert pg._kinks(Q * 0, got).size == 0  # no step over the factor
     got[200] = False  # the step into pose 201 is then from pose 199: still one kink
     assert pg._kinks(Q, got).tolist() == [53, 120, 201, 350][:pg.KINK_MAX]
+
+
+def test_an_iiwa14_path_that_jumped_without_the_predictor_and_the_kink_fans():
+    """bench_pathwise's 24th iiwa14 path (seed 28): without the tracks' predictor and the
+    self-motion fans at the kinks (MOMENTUM = KINK_FAN = 0) the chain had 8 steps over 7°;
+    with them no step is over twice the curve's own, every pose at 1e-9."""
+    from eosma.ik import path_global as pg
+
+    assert pg.MOMENTUM > 0 and pg.KINK_FAN > 0
+    chain = get_robot("iiwa14")
+    rng = np.random.SeedSequence(28).spawn(4)[1]
+    rng = np.random.default_rng(rng)
+    _sine_path(chain, 50, rng)  # the bench's warm-up curve
+    for _ in range(24):
+        Q = _sine_path(chain, 1000, rng)
+    T = chain.fk(Q)
+    res = solve_path(chain, T, q0=Q[0], seed=0)
+    assert res.stage == "global" and res.success.all()
+    assert np.all(res.position_error <= 1e-9) and np.all(res.rotation_error <= 1e-9)
+    own = np.abs(np.diff(Q, axis=0)).max()
+    assert np.abs(np.diff(np.vstack([Q[0], res.q]), axis=0)).max() <= 2 * own

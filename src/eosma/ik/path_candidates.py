@@ -8,7 +8,12 @@ the candidates are the same on any number of threads):
   answer by :func:`~eosma.ik.lm_kernels.converge` (Gauss–Newton steps are least-norm steps,
   so a track follows the branch of its seed). A pose a track does not reach is passed over
   (the next starts from the last answer); ``MAX_MISSES`` in a row end it in that direction.
-  Seeds drawn at random reach their first pose with a longer run.
+  Seeds drawn at random reach their first pose with a longer run. With ``momentum`` > 0 a
+  track predicts: the next pose starts from the last answer + momentum × the last step
+  (clipped to the limits; not after a miss nor after a step over ``cap`` in any joint), and
+  from the last answer when that start does not reach, so a track keeps its direction
+  through a singular crossing, where the least-norm step alone may turn onto the other
+  branch.
 * :func:`self_motion` walks a solution along its self-motion manifold: a step of ``step`` rad
   along the Jacobian's null space (the direction carried from step to step, so a walk does not
   turn back), then the projection back onto the pose to ``tol``; a walk ends at a pose it does
@@ -31,12 +36,14 @@ MAX_MISSES = 20  # poses in a row a track may miss (out of reach) before it ends
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, Q, ok):
+def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, momentum, cap,
+           Q, ok):
     """Q[s] (K, n) ← the track of ``seeds[s]`` placed at pose ``first[s]`` and ``ok[s]`` (K,)
     where it reached; see the module text. With ``pull[s]`` > 0 each answer then walks in
     the null space (:func:`~eosma.ik.lm_kernels.closest`) away from the joint limits, by at
     most ``pull[s]`` rad a pose: towards q + pull·d, d_j = −u_j³, u_j = the joint's place in
-    its range from −1 (lower) to 1 (upper). ``targets`` (K, R, 3, 4) as for
+    its range from −1 (lower) to 1 (upper). ``momentum`` and ``cap`` (rad): the predictor
+    of the module text (0: none). ``targets`` (K, R, 3, 4) as for
     :func:`~eosma.ik._solver.track`."""
     S, n = seeds.shape
     K = targets.shape[0]
@@ -53,23 +60,42 @@ def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, Q,
         for j in range(n):
             Q[s, a, j] = q[j]
         ok[s, a] = True
+        last = np.empty(n)
         for direction in (1, -1):
             for j in range(n):
                 q[j] = Q[s, a, j]
             k = a + direction
             misses = 0
+            moving = False  # whether `last` holds the answer one pose before q's
             while 0 <= k < K and misses < MAX_MISSES:
                 for j in range(n):
                     goal[j] = q[j]  # the last answer, to go on from after a miss
+                if moving and momentum > 0.0:  # predictor: on along the last step
+                    big = 0.0
+                    for j in range(n):
+                        big = max(big, abs(q[j] - last[j]))
+                    moving = big <= cap
+                if moving and momentum > 0.0:
+                    for j in range(n):
+                        q[j] = min(max(q[j] + momentum * (q[j] - last[j]), lb[j]), ub[j])
                 pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1),
                                        use_rot, tol, np.int64(TRACK_STEPS))
+                if not (pos <= tol and ang <= tol) and moving and momentum > 0.0:
+                    for j in range(n):
+                        q[j] = goal[j]
+                    pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k],
+                                           np.int64(-1), use_rot, tol, np.int64(TRACK_STEPS))
                 if not (pos <= tol and ang <= tol):
                     misses += 1
+                    moving = False
                     for j in range(n):
                         q[j] = goal[j]
                     k += direction
                     continue
                 misses = 0
+                moving = True
+                for j in range(n):
+                    last[j] = goal[j]
                 if pull[s] > 0.0:
                     for j in range(n):
                         u = (2.0 * q[j] - lb[j] - ub[j]) / (ub[j] - lb[j])

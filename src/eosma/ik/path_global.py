@@ -13,7 +13,9 @@ the whole path, for a path on which the greedy pass jumps.
    xArm7 unchanged (0, 0, 1 on 30 paths), about 5–10 % more time on iiwa14 (a singular
    crossing, where every track from the first seeds takes the other branch, needs a seed
    near it); with 4 seeds at pose 0 a free-roll Panda path of tests/goals/test_goal_path.py
-   found no chain from q0 without a reconfiguration, with 6 it did.
+   found no chain from q0 without a reconfiguration, with 6 it did. Every track predicts
+   each pose's start along its last step (``MOMENTUM`` 1, not after a step over
+   ``MOMENTUM_CAP`` × the median step; :func:`~eosma.ik.path_candidates.follow`).
 2. **A dynamic program** over the poses (:func:`eosma.ik.path_dp.best_chain`): fewest
    reconfigurations (a joint step over its limit), then least squared joint motion. With a
    start q0 the first step is from q0.
@@ -24,7 +26,15 @@ the whole path, for a path on which the greedy pass jumps.
    other branch. Measured on 1000-pose sine paths (benchmarks/bench_pathwise.py's curves):
    iiwa14 paths with a step over twice the curve's own 7 → 5 of 16 and 5 → 3 of 12 (steps
    over 7° 2 → 2, 10 → 7), Panda, paper7dof and xArm7 unchanged (1, 0, 1 of 12, 10, 12);
-   25–60 % more time where the global stage runs.
+   25–60 % more time where the global stage runs. Tracks of ``KINK_FAN`` self-motion points
+   each way from the chain at each kink (``KINK_FAN_STEP`` apart) join them.
+   Measured with the predictor and the kink fans against neither, on the bench's 50 iiwa14
+   paths (one thread, both in one run per set of paths): paths with a step over twice the
+   curve's own 13 → 4 of 50 (6 → 0 of the first 20, 7 → 4 of the next 30), steps over 7°
+   11 → 0, median time 1.00 → 0.97 s (the next 30); the predictor alone 6 → 1 of the first
+   20 but 7 → 7 of the next 30 (the fans alone were not measured); a predictor of 0.5 × the
+   step 6 → 6, of 1.5 × 6 → 3, a cap of 10 × the median step 1 → 5 (of the first 20). xArm7 2 → 1,
+   Panda 1 → 0, paper7dof 0 → 0 of 20, no slower.
 4. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
    chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
    apart) join it as candidates and the dynamic program runs again, so the chain can drift
@@ -56,11 +66,15 @@ FAN_PULL = 0.0
 LOCAL_STEPS = (8.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
 LOCAL_SAMPLES = 3
 MERGE_CAP = 1.5
+MOMENTUM = 1.0  # tracks predict each pose's start: last answer + this × the last step
+MOMENTUM_CAP = 3.0  # × the median step: no prediction after a larger step
 KINK_SEEDS = 8  # seeds near the chain a few poses before each of its largest kinks
 KINK_MAX = 4  # kinks repaired at most
 KINK_FACTOR = 3.0  # a kink: a step over this × the chain's median step
 KINK_BACK = 5  # poses before the kink where its seeds are placed
 KINK_SPREAD = 0.5  # rad: the seeds' normal spread round the chain's joints there
+KINK_FAN = 4  # self-motion points each way from the chain at each kink, tracked too
+KINK_FAN_STEP = 0.25  # rad between them
 
 
 @dataclass
@@ -141,8 +155,8 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     S = np.ascontiguousarray(np.vstack(seeds))
     tracks = np.zeros((S.shape[0], K, n))
     ok_t = np.zeros((S.shape[0], K), dtype=np.bool_)
-    pc.follow(*args, S, np.concatenate(first).astype(np.int64), np.concatenate(pulls), tracks,
-              ok_t)
+    pc.follow(*args, S, np.concatenate(first).astype(np.int64), np.concatenate(pulls),
+              MOMENTUM, MOMENTUM_CAP * median, tracks, ok_t)
     C = np.ascontiguousarray(np.concatenate([Qg[None], tracks]).transpose(1, 0, 2))
     valid = np.ascontiguousarray(np.concatenate([reached[None], ok_t]).T)
     C[~valid] = 0.0  # NaN rows of the greedy pass: never read, kept finite
@@ -154,7 +168,7 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     Q[got] = C[np.flatnonzero(got), pick[got]]
     if KINK_SEEDS:
         C, valid, Q, got, count_v = _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v,
-                                                  limit, start, q0 is not None, rng)
+                                                  limit, start, q0 is not None, rng, median)
     candidates = int(valid.sum())
     layers = np.flatnonzero(got)
     for factor in LOCAL_STEPS if r > 0 and layers.size else ():
@@ -199,7 +213,8 @@ def _kinks(Q: np.ndarray, got: np.ndarray) -> np.ndarray:
     return np.array(chosen, dtype=np.int64)
 
 
-def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_q0, rng):
+def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_q0, rng,
+                  median):
     """Tracks of ``KINK_SEEDS`` seeds drawn round the chain ``KINK_BACK`` poses before each
     kink (:func:`_kinks`) join the candidates, and the dynamic program runs again: where a
     path crosses a singularity every track may continue on the other branch, and a seed near
@@ -212,10 +227,18 @@ def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_
     seeds = np.clip(Q[at] + rng.normal(0.0, KINK_SPREAD, (at.size, n)), chain.lower,
                     chain.upper)
     K = Q.shape[0]
+    r = n - (6 if args[5] else 3)
+    if KINK_FAN and r > 0:  # self-motion fans at the kinks themselves
+        dirs = _directions(rng, 2, r)
+        fk = np.repeat(kinks, len(dirs))
+        out, ok = _samples(chain, args[4], args[5], args[6], fk, np.ascontiguousarray(Q[fk]),
+                           np.tile(dirs, (kinks.size, 1)), KINK_FAN_STEP, KINK_FAN)
+        seeds = np.vstack([seeds, out[ok]])
+        at = np.concatenate([at, np.repeat(fk, KINK_FAN)[ok.ravel()]])
     tracks = np.zeros((at.size, K, n))
     ok_t = np.zeros((at.size, K), dtype=np.bool_)
     pc.follow(*args, np.ascontiguousarray(seeds), at.astype(np.int64), np.zeros(at.size),
-              tracks, ok_t)
+              MOMENTUM, MOMENTUM_CAP * median, tracks, ok_t)
     C = np.ascontiguousarray(np.concatenate([C, tracks.transpose(1, 0, 2)], axis=1))
     valid = np.ascontiguousarray(np.concatenate([valid, ok_t.T], axis=1))
     C[~valid] = 0.0
