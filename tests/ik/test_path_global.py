@@ -165,18 +165,20 @@ def test_kinks_are_the_largest_steps_over_the_factor_apart_and_capped():
     assert pg._kinks(Q, got).tolist() == [53, 120, 201, 350][:pg.KINK_MAX]
 
 
-def test_an_iiwa14_path_that_jumped_without_the_predictor_and_the_kink_fans():
-    """bench_pathwise's 24th iiwa14 path (seed 28): without the tracks' predictor and the
-    self-motion fans at the kinks (MOMENTUM = KINK_FAN = 0) the chain had 8 steps over 7°;
-    with them no step is over twice the curve's own, every pose at 1e-9."""
+@pytest.mark.parametrize("index", [23, 43])
+def test_iiwa14_paths_that_jumped_without_the_predictor_and_the_fans(index):
+    """bench_pathwise's iiwa14 paths (seed 28) 23 and 43 (from 0): without the tracks'
+    predictor and the self-motion fans at the kinks (MOMENTUM = KINK_FAN = 0) path 23 had 8
+    steps over 7°; without the fans at the singular poses (SING_FAN = 0) path 43 had steps
+    over twice the curve's own (2.2 ×, at its elbow crossing). With them no step is over
+    twice the curve's own, every pose at 1e-9."""
     from eosma.ik import path_global as pg
 
-    assert pg.MOMENTUM > 0 and pg.KINK_FAN > 0
+    assert pg.MOMENTUM > 0 and pg.KINK_FAN > 0 and pg.SING_FAN > 0
     chain = get_robot("iiwa14")
-    rng = np.random.SeedSequence(28).spawn(4)[1]
-    rng = np.random.default_rng(rng)
+    rng = np.random.default_rng(np.random.SeedSequence(28).spawn(4)[1])
     _sine_path(chain, 50, rng)  # the bench's warm-up curve
-    for _ in range(24):
+    for _ in range(index + 1):
         Q = _sine_path(chain, 1000, rng)
     T = chain.fk(Q)
     res = solve_path(chain, T, q0=Q[0], seed=0)
@@ -184,3 +186,20 @@ def test_an_iiwa14_path_that_jumped_without_the_predictor_and_the_kink_fans():
     assert np.all(res.position_error <= 1e-9) and np.all(res.rotation_error <= 1e-9)
     own = np.abs(np.diff(Q, axis=0)).max()
     assert np.abs(np.diff(np.vstack([Q[0], res.q]), axis=0)).max() <= 2 * own
+
+
+def test_most_singular_is_the_pose_of_the_smallest_singular_value():
+    """_most_singular picks, in [a, b], the chain's pose nearest the iiwa14's elbow
+    singularity (q4 = 0: the arm straight), passing over poses not reached."""
+    from eosma.ik import path_global as pg
+
+    chain = get_robot("iiwa14")
+    K = 41
+    Q = np.tile(np.array([0.3, 0.5, -0.2, 0.0, 0.4, -0.6, 0.1]), (K, 1))
+    Q[:, 3] = np.linspace(-0.44, 0.36, K)  # 0.02 apart: q4 = 0 at pose 22
+    zero = 22
+    got = np.ones(K, dtype=bool)
+    assert pg._most_singular(chain, Q, got, 0, K - 1, True) == zero
+    assert pg._most_singular(chain, Q, got, zero + 5, K - 1, True) == zero + 5
+    got[zero] = False
+    assert pg._most_singular(chain, Q, got, 0, K - 1, True) in (zero - 1, zero + 1)

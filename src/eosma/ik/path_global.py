@@ -35,6 +35,15 @@ the whole path, for a path on which the greedy pass jumps.
    20 but 7 → 7 of the next 30 (the fans alone were not measured); a predictor of 0.5 × the
    step 6 → 6, of 1.5 × 6 → 3, a cap of 10 × the median step 1 → 5 (of the first 20). xArm7 2 → 1,
    Panda 1 → 0, paper7dof 0 → 0 of 20, no slower.
+   Then, at each kink left, tracks of ``SING_FAN`` self-motion points each way from the chain
+   at its most singular pose in the ``SING_WINDOW`` poses before the kink
+   (:func:`_repair_singular`). Measured on the bench's 50 iiwa14 paths (one thread, in one
+   run): paths with a jump 4 → 2, median time +16 % (0.88 → 1.02 s on a busy machine), p95
+   +32 %; xArm7 3 → 2 of 50, median +1 %. Not kept: 12 points (2 of 50 too, the same time);
+   the fan at that pose ± 8 or ± 15 poses (3 and 2 of the 4 hard paths against 2); the fan
+   in the first repair instead (2 of 50, +18 %); seeds round the chain there (0.02–0.2 rad:
+   3 of the 4 hard paths still jumped); straight joint lines bridging each kink, projected
+   onto the poses (4 of 4 hard paths still jumped).
 4. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
    chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
    apart) join it as candidates and the dynamic program runs again, so the chain can drift
@@ -75,6 +84,9 @@ KINK_BACK = 5  # poses before the kink where its seeds are placed
 KINK_SPREAD = 0.5  # rad: the seeds' normal spread round the chain's joints there
 KINK_FAN = 4  # self-motion points each way from the chain at each kink, tracked too
 KINK_FAN_STEP = 0.25  # rad between them
+SING_WINDOW = 60  # poses before a kink left after the repair: its most singular pose there
+SING_FAN = 8  # self-motion points each way from the chain at that pose, tracked too
+SING_FAN_STEP = 0.3  # rad between them
 
 
 @dataclass
@@ -169,6 +181,10 @@ def global_chain(chain: Chain, rows: np.ndarray, use_rot: bool, tol: float, Qg: 
     if KINK_SEEDS:
         C, valid, Q, got, count_v = _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v,
                                                   limit, start, q0 is not None, rng, median)
+    if SING_FAN and r > 0:
+        C, valid, Q, got, count_v = _repair_singular(chain, args, C, valid, Qg, Q, got,
+                                                     count_v, limit, start, q0 is not None,
+                                                     rng, median)
     candidates = int(valid.sum())
     layers = np.flatnonzero(got)
     for factor in LOCAL_STEPS if r > 0 and layers.size else ():
@@ -226,7 +242,6 @@ def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_
     n = Q.shape[1]
     seeds = np.clip(Q[at] + rng.normal(0.0, KINK_SPREAD, (at.size, n)), chain.lower,
                     chain.upper)
-    K = Q.shape[0]
     r = n - (6 if args[5] else 3)
     if KINK_FAN and r > 0:  # self-motion fans at the kinks themselves
         dirs = _directions(rng, 2, r)
@@ -235,6 +250,57 @@ def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_
                            np.tile(dirs, (kinks.size, 1)), KINK_FAN_STEP, KINK_FAN)
         seeds = np.vstack([seeds, out[ok]])
         at = np.concatenate([at, np.repeat(fk, KINK_FAN)[ok.ravel()]])
+    return _join_tracks(args, C, valid, Qg, seeds, at, limit, start, has_q0, median)
+
+
+def _repair_singular(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_q0, rng,
+                     median):
+    """For each kink the repair left (:func:`_kinks`), tracks of ``SING_FAN`` self-motion
+    points each way (``SING_FAN_STEP`` apart) from the chain at its most singular pose in the
+    ``SING_WINDOW`` poses before the kink join the candidates, and the dynamic program runs
+    again. The kink's largest step can come tens of poses after the singular crossing that
+    set the chain on its branch (an iiwa14 path's elbow crossing q4 = 0 at pose 506, its
+    largest step at 537); across the crossing only some points of the self-motion keep a
+    slow branch."""
+    kinks = _kinks(Q, got)
+    if not kinks.size:
+        return C, valid, Q, got, count_v
+    r = Q.shape[1] - (6 if args[5] else 3)
+    sing = np.array([_most_singular(chain, Q, got, max(k - SING_WINDOW, 0), k, args[5])
+                     for k in kinks], dtype=np.int64)
+    dirs = _directions(rng, 2, r)
+    fk = np.repeat(sing, len(dirs))
+    out, ok = _samples(chain, args[4], args[5], args[6], fk, np.ascontiguousarray(Q[fk]),
+                       np.tile(dirs, (sing.size, 1)), SING_FAN_STEP, SING_FAN)
+    if not ok.any():
+        return C, valid, Q, got, count_v
+    at = np.repeat(fk, SING_FAN)[ok.ravel()]
+    return _join_tracks(args, C, valid, Qg, out[ok], at, limit, start, has_q0, median)
+
+
+def _most_singular(chain: Chain, Q: np.ndarray, got: np.ndarray, a: int, b: int,
+                   use_rot: bool) -> int:
+    """The pose in [a, b] where the chain's Jacobian (its position rows without
+    ``use_rot``) has its smallest least singular value."""
+    from eosma.kinematics._kernels import fk_jacobian
+
+    T = np.empty((3, 4))
+    J = np.empty((6, chain.dof))
+    best, at = np.inf, b
+    for k in range(a, b + 1):
+        if not got[k]:
+            continue
+        fk_jacobian(chain.frames, chain.joint_types, np.ascontiguousarray(Q[k]), T, J)
+        sv = np.linalg.svd(J if use_rot else J[:3], compute_uv=False)[-1]
+        if sv < best:
+            best, at = sv, k
+    return at
+
+
+def _join_tracks(args, C, valid, Qg, seeds, at, limit, start, has_q0, median):
+    """The tracks of ``seeds`` placed at poses ``at`` join the candidates; the dynamic
+    program runs again: (C, valid, chain, where it reached, reconfigurations)."""
+    K, n = Qg.shape
     tracks = np.zeros((at.size, K, n))
     ok_t = np.zeros((at.size, K), dtype=np.bool_)
     pc.follow(*args, np.ascontiguousarray(seeds), at.astype(np.int64), np.zeros(at.size),
