@@ -41,8 +41,10 @@ def test_best_chain_is_the_brute_force_optimum(has_q0):
                 continue
             P = C[np.arange(K), chain]
             d = np.diff(P, axis=0)
+            if has_q0:  # the first step, from q0, counts too
+                d = np.vstack([P[:1] - q0, d])
             cost = (int((np.abs(d) > limit).any(axis=1).sum()),
-                    float((d ** 2).sum() + (((P[0] - q0) ** 2).sum() if has_q0 else 0.0)))
+                    float((d ** 2).sum()))
             if best is None or cost < best[0]:
                 best = (cost, chain)
         assert (v, pytest.approx(m)) == best[0]
@@ -203,3 +205,25 @@ def test_most_singular_is_the_pose_of_the_smallest_singular_value():
     assert pg._most_singular(chain, Q, got, zero + 5, K - 1, True) == zero + 5
     got[zero] = False
     assert pg._most_singular(chain, Q, got, 0, K - 1, True) in (zero - 1, zero + 1)
+
+
+def test_a_free_roll_path_starts_at_q0():
+    """bench_pathwise's second free-roll iiwa14 path (seed 28): when the dynamic program
+    counted the step from q0 in the motion only, the chain began 2.96 rad from q0 (on another
+    branch) with no reconfiguration reported. The first step from q0 now counts: the path
+    starts at q0, every waypoint reached, no reconfiguration."""
+    from eosma import goals
+
+    chain = get_robot("iiwa14")
+    rng = np.random.default_rng(np.random.SeedSequence(28).spawn(4)[1])
+    _sine_path(chain, 50, rng)
+    for _ in range(50):  # the bench's pose paths, then its free-roll warm-up curve
+        _sine_path(chain, 1000, rng)
+    _sine_path(chain, 50, rng)
+    _sine_path(chain, 1000, rng)
+    Q = _sine_path(chain, 1000, rng)
+    T = chain.fk(Q)
+    ax = [[goals.Axis([0, 0, 1], F[:3, 2])] for F in T]
+    res = solve_path(chain, T[:, :3, 3], q0=Q[0], goals=ax, seed=0)
+    assert res.success.all() and res.reconfigurations == []
+    assert np.abs(res.q[0] - Q[0]).max() < np.deg2rad(7)

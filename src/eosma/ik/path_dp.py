@@ -8,9 +8,13 @@ one candidate per layer; its cost is, lexicographically (IKLink's objective),
 2. the total squared joint motion Σ_k ‖q_k − q_{k−1}‖² (the energy that
    :mod:`eosma.ik.path_smooth` then lowers), which prefers many small steps to one large one.
 
-With a start q0 the first step is from q0, counted in the motion only: a start far from q0
-on the same self-motion manifold is spread over the path by the smoothing that follows, and
-the caller judges the final path's steps. A layer without a valid candidate (a pose no
+With a start q0 the first step is from q0 and counts like the others: a chain that starts on
+another branch than q0's is one reconfiguration (before, counted in the motion only, a
+free-roll iiwa14 path of benchmarks/bench_pathwise.py began 2.9 rad from q0 with no
+reconfiguration reported; with the count, 8 → 6 of 20 such paths had a step over twice the
+curve's own, steps over 7° 8 → 5, pose paths the same). A start elsewhere on q0's
+self-motion manifold within the limits is spread over the path by the smoothing that
+follows, and the caller judges the final path's steps. A layer without a valid candidate (a pose no
 candidate reached) is passed over. The inner loop over (candidate, candidate) pairs is
 compiled: K·M²·n operations.
 """
@@ -44,6 +48,8 @@ def best_chain(C, valid, limit, q0, has_q0, pick):
                     for j in range(n):
                         d = C[k, b, j] - q0[j]
                         s += d * d
+                        if abs(d) > limit[j]:
+                            viol[k, b] = 1
                 motion[k, b] = s
                 continue
             best_v = np.int64(1) << 60

@@ -43,6 +43,25 @@ def _has_jump(Q: np.ndarray) -> bool:
     return steps.size > 1 and bool(steps.max() > JUMP_FACTOR * np.median(steps))
 
 
+def _held(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0, jumps) -> int:
+    """:func:`_smoothed`; where that leaves more steps over the limits (``jumps(Q)``) than
+    before, the smoothing again from the same start with the poses on both sides of each such
+    step fixed: the smoothing lowers Σ‖Δq‖², so it may spread one large step over its
+    neighbours, each part still over the limits."""
+    over = jumps(Q)
+    if not over.any():
+        return _smoothed(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0)
+    Q0, e0 = Q.copy(), errors.copy()
+    kept = _smoothed(chain, rows, use_rot, tol, Q, fixed, sweeps, errors, q0)
+    if jumps(Q).sum() <= over.sum():
+        return kept
+    Q[:], errors[:] = Q0, e0
+    held = fixed.copy()
+    held |= over
+    held[:-1] |= over[1:]
+    return _smoothed(chain, rows, use_rot, tol, Q, held, sweeps, errors, q0)
+
+
 def _rank(over: np.ndarray, Q: np.ndarray, q0: np.ndarray | None) -> tuple[int, float]:
     """A path's (reconfigurations, squared joint motion, the step from q0 included)."""
     P = Q if q0 is None else np.vstack([q0, Q])
@@ -114,7 +133,14 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
        (:mod:`eosma.ik.path_global`). Without ``q0`` it chooses the start. Kept when it has no
        more reconfigurations than the greedy pass.
     3. **Smoothing** of the path's squared joint motion Σ‖q_k − q_{k−1}‖² in the null spaces
-       with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`), when step 1 jumped.
+       with every pose kept (:func:`eosma.ik.path_smooth.smooth_path`), when step 1 jumped;
+       where it leaves more steps over the limits than it found, again with the poses on
+       both sides of those steps held. When the global chain is not kept and the greedy pass
+       smoothed still has more steps over the limits than the global chain or than the pass
+       unsmoothed, the fewer wins (measured on 20 free-roll xArm7 paths of
+       benchmarks/bench_pathwise.py: one whose greedy pass had 1 step over 7° had 11 after
+       the smoothing, 1 now; on 20 free-roll iiwa14 paths the held smoothing took the steps
+       over 7° 5 → 3).
 
     A path with no jump is the greedy pass's, at its cost. A pose not reached, a pose the greedy
     pass reached only from a fallback start, and each step over the limits are reported as a
@@ -173,17 +199,27 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
         if not given:
             fixed_n[0] = not free[0]
         errors_n = errors.copy()
-        sweeps_n = _smoothed(chain, rows, use_rot, tol, Qn, fixed_n, GLOBAL_SWEEPS, errors_n,
-                             lead)
+        sweeps_n = _held(chain, rows, use_rot, tol, Qn, fixed_n, GLOBAL_SWEEPS, errors_n, lead,
+                         jumps)
         ok_n = free & (errors_n.max(axis=1) <= tol)
         if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(jumps(Q), Q,
                                                                            lead):
             Q, success, sweeps, stage = Qn, ok_n, sweeps_n, "global"
             S[:, _solver.POS], S[:, _solver.ROT] = errors_n[:, 0], errors_n[:, 1]
         else:  # today's path: the greedy pass, smoothed
+            raw = (Q.copy(), S.copy())
             fixed[0] = True
-            sweeps = _smoothed(chain, rows, use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors)
+            sweeps = _held(chain, rows, use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors, None,
+                           jumps)
             S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
+            if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(
+                    jumps(Q), Q, lead):  # the smoothing spread a jump over more steps
+                Q, success, sweeps, stage = Qn, ok_n, sweeps_n, "global"
+                S[:, _solver.POS], S[:, _solver.ROT] = errors_n[:, 0], errors_n[:, 1]
+            if _rank(jumps(raw[0]), raw[0], lead)[0] < _rank(jumps(Q), Q,
+                                                                          lead)[0]:
+                Q, S, sweeps, stage = raw[0], raw[1], 0, "greedy"  # fewer over the limits
+                success = _success(S, tol, use_rot) & np.array([b is None for b in bad])
     moves = np.diff(np.vstack([start, Q]), axis=0)
     if not given:
         moves[0] = 0.0
