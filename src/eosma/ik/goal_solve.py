@@ -192,33 +192,33 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
     t0 = time.perf_counter()
     gs.solve_one(*head, start[0] if start.shape[0] else start.ravel(), named(chain), root,
                  _budget(starts, exact, 0, DESCENDED, descent), q, stats, errors)
-    reached = int(stats[STATUS]) != NOT_REACHED
+    reached = stats[STATUS] != NOT_REACHED
     global_starts = COST_GLOBAL_STARTS if has_costs and reached else GLOBAL_STARTS
     if global_starts and (has_costs or not reached):
         gs.solve_one_global(*head, root, _budget(starts, exact, global_starts, DESCENDED,
                                                  descent), q, stats, errors)
     kernel_time = time.perf_counter() - t0
     values = report(listed, errors, tol)
-    within = bool(stats[WITHIN])
+    st = stats.tolist()  # Python floats: cheaper to read than NumPy scalars
+    within = st[WITHIN] != 0.0
     success = within and all(v.holds for v in values if v.holds is not None)
-    attempts = int(stats[gs.ATTEMPTS])
-    found = int(stats[gs.EXACT])
+    attempts, found, status = int(st[gs.ATTEMPTS]), int(st[gs.EXACT]), int(st[STATUS])
     if success:
-        reason = f"every constraint within {tol:g} (from {_FROM[int(stats[STATUS])]})"
+        reason = f"every constraint within {tol:g} (from {_FROM[status]})"
         if has_costs:
             reason += f"; the least cost of {found} exact solution{'s' * (found != 1)}"
     dmin, pair = (None, None) if clearance is None else \
-        closest_pair(listed, chain, errors, stats[gs.CLOSEST])
+        closest_pair(listed, chain, errors, st[gs.CLOSEST])
     if not success:
         worst = max((v for v in values if v.holds is False), key=lambda v: v.value)
         reason = why_not(worst, dmin, pair, attempts, tol)
-    pose_errors = [v.errors for v in values if v.goal.kind in PLACING]
+    position = [v.errors[0] for v in values if v.goal.kind in PLACING]
     rotation = [v.errors[-1] for v in values if v.goal.kind in TURNING]
     return IKResult(
         q=q, success=success, reason=reason,
-        position_error=max((e[0] for e in pose_errors), default=float("nan")),
+        position_error=max(position) if position else math.nan,
         orientation_error=None, rotation_error=max(rotation) if rotation else None,
-        fitness=float(stats[gs.COST]), nfev=int(stats[NFEV]), nit=int(stats[NFEV]),
+        fitness=st[gs.COST], nfev=int(st[NFEV]), nit=int(st[NFEV]),
         restarts=max(attempts - 1, 0), time_s=kernel_time, method=NAME, mode="goals",
         seed=seed_value, within_limits=within, history=np.zeros(0),
         kernel_time_s=kernel_time, compiled=True,
@@ -226,5 +226,5 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
                   "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,
                   "descent_steps": descent, "global_starts": global_starts,
                   "goals": [g.label for g in listed]},
-        found_from=_FROM.get(int(stats[STATUS]), ""), goals=values, min_distance=dmin,
+        found_from=_FROM.get(status, ""), goals=values, min_distance=dmin,
         closest=pair)

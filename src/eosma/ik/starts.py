@@ -20,6 +20,8 @@ _MASK64 = (1 << 64) - 1
 def root_words(seed) -> tuple[np.ndarray, int | None]:
     """The four 64-bit root words of ``seed`` (an int ≥ 0, a SeedSequence, a Generator or
     None for fresh entropy) and the int to report (the drawn one when ``seed`` is None)."""
+    if type(seed) is int and 0 <= seed <= _MASK64:  # the common case: one word
+        return np.array([seed, 0, 0, 0], dtype=np.uint64), seed
     if seed is None:
         seed = int.from_bytes(os.urandom(8), "little")  # (secrets would cost 3 ms of import)
     if isinstance(seed, np.random.SeedSequence):
