@@ -1,5 +1,6 @@
 """Input checks shared by every entry point: a parameter's declared domain (:class:`Param`),
-switches (:func:`flag`) and real-valued arrays (:func:`real_array`). TypeError for a wrong type
+switches (:func:`flag`), real-valued arrays (:func:`real_array`) and rotation matrices
+(:func:`is_rotation`). TypeError for a wrong type
 (bool, str, complex, object), ValueError for a value outside its domain; each message names
 what was checked, the domain and the value given. Nothing here imports the rest of eosma."""
 
@@ -114,3 +115,17 @@ def real_array(value: Any, what: str, *, ndim: int | tuple[int, ...] | None = No
     if finite and not np.isfinite(arr).all():
         raise ValueError(f"{what} contains NaN or inf")
     return arr
+
+
+def is_rotation(R: np.ndarray, atol: float) -> bool:
+    """Whether the 3×3 array R is a rotation: RᵀR close to I entry by entry as
+    ``np.allclose(RᵀR, I, atol=atol)`` has it (within atol + 1e-5·|I_jk|), and det R > 0. In
+    Python floats: a few µs, where ``np.allclose`` and ``np.linalg.det`` take about 25."""
+    (a, b, c), (d, e, f), (g, h, i) = R.tolist()
+    cols = ((a, d, g), (b, e, h), (c, f, i))
+    for j in range(3):
+        for k in range(j, 3):
+            dot = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
+            if not abs(dot - (1.0 if j == k else 0.0)) <= atol + (1e-5 if j == k else 0.0):
+                return False
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) > 0

@@ -6,6 +6,8 @@ from typing import Any
 
 import numpy as np
 
+from eosma.checks import is_rotation
+
 _UNIT_TOL = 1e-6  # a quaternion's norm may differ from 1 by this (it is then normalised)
 
 
@@ -45,7 +47,7 @@ def quaternion_pose(pose: Any, what: str) -> np.ndarray:
         if not np.all(np.isfinite(arr)):
             raise SceneError(f"{what} contains NaN or inf")
         R = arr[:3, :3]
-        if not np.allclose(R.T @ R, np.eye(3), atol=1e-9) or np.linalg.det(R) <= 0:
+        if not is_rotation(R, 1e-9):
             raise SceneError(f"{what}: the rotation block is not a rotation")
         return np.ascontiguousarray(arr[:3])
     p = _vector(pose, 7, f"{what} ([x, y, z, qw, qx, qy, qz])")

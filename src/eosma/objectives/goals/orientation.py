@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from eosma._jit import njit
-from eosma.checks import real_array
+from eosma.checks import is_rotation, real_array
 from eosma.objectives.goals.base import Goal, cone
 from eosma.objectives.goals.layout import FLAG, ORIENTATION, P0
 from eosma.objectives.goals.pose import residual
@@ -28,8 +28,7 @@ def rotation3(R, what: str) -> np.ndarray:
     if hasattr(R, "as_matrix"):
         R = R.as_matrix()
     R = real_array(R, what)
-    if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-5) \
-            or np.linalg.det(R) <= 0:
+    if R.shape != (3, 3) or not is_rotation(R, 1e-5):
         raise ValueError(f"{what} must be a 3×3 rotation matrix")
     return R
 

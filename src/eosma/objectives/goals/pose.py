@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from eosma._jit import njit
-from eosma.checks import real_array
+from eosma.checks import is_rotation, real_array
 from eosma.objectives.goals.base import Goal
 from eosma.objectives.goals.layout import P0, POSE
 
@@ -42,7 +42,7 @@ class Pose(Goal):
             raise ValueError(f"goals.Pose needs a 4×4 pose matrix with last row (0, 0, 0, 1), "
                              f"got shape {T.shape}")
         R = T[:3, :3]
-        if not np.allclose(R.T @ R, np.eye(3), atol=1e-5) or np.linalg.det(R) <= 0:
+        if not is_rotation(R, 1e-5):
             raise ValueError("goals.Pose: the upper-left 3×3 block is not a rotation")
         object.__setattr__(self, "T", T)
 
