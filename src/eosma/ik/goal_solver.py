@@ -58,6 +58,7 @@ B_STARTS, B_EXACT, B_STEPS, B_DESCENT, B_DESCENDED, B_GLOBAL, B_POP, B_ITERS, B_
     = range(9)
 N_BUDGET = 9
 FINALISTS = 2  # walks that go on to the end
+POLISH_TOL = 1e-3  # × tol: where an exact answer is polished to (_polish)
 
 @njit(cache=True, error_model="numpy")
 def solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, x0, named, root,
@@ -104,7 +105,8 @@ def solve_goals(frames, jtypes, lb, ub, table, coll, m, has_costs, tol, x0, name
                 copy_vec(q_out, q)
             continue
         if not has_costs:
-            stats[NFEV] += _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors)
+            if worst > POLISH_TOL * tol:
+                stats[NFEV] += _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors)
             copy_vec(q_out, q)
             status = kind
             found = 1
@@ -170,8 +172,8 @@ def _polish(frames, jtypes, q, lb, ub, table, coll, m, tol, errors):
     eosma's by ~1e-11) reads it within tol too; none when it is there already. Returns the
     steps (q moves by about tol, a cost by less)."""
     trial = q.copy()
-    worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, coll, m, 1e-3 * tol, 10,
-                               errors)
+    worst, it = converge_goals(frames, jtypes, trial, lb, ub, table, coll, m, POLISH_TOL * tol,
+                               10, errors)
     if worst <= tol:
         copy_vec(q, trial)
     return it
