@@ -25,8 +25,11 @@ Solvers:
 
 Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
 fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
-cuRobo's ``collision_table`` and ``collision_test`` and ``narrow`` (this file: a shelf slot
-32 cm high, its targets with the flange inside the slot). The base links that stand on the
+cuRobo's ``collision_table`` and ``collision_test``; ``narrow`` (this file: a shelf slot
+32 cm high, its targets with the flange inside the slot); MotionBenchMaker's ``mbm_shelf``
+(bookshelf_small) and ``mbm_cage`` (cage) in the Panda's base frame
+(``tests/data/motion_bench_maker``), their targets with the hand inside (``REGIONS``; the
+iiwa 14 on the Panda's base). The base links that stand on the
 table are not checked against the world (``IGNORE``). eosma runs compiled throughout (no
 Python twins, :mod:`eosma._tiers`), compiled before the clock starts. Time: perf_counter
 around one Python call (the peers' retries included), medians and 95th percentiles; the
@@ -79,10 +82,35 @@ def in_slot(T: np.ndarray) -> bool:
     return bool(0.45 <= x <= 0.75 and abs(y) <= 0.3 and 0.30 <= z <= 0.52)
 
 
+def _tool_inside(low, high, reach=0.1):
+    """A region test: the point ``reach`` out along the flange's z axis (between the Panda's
+    fingers) inside the box [low, high]."""
+    low, high = np.asarray(low), np.asarray(high)
+
+    def inside(T: np.ndarray) -> bool:
+        p = T[:3, 3] + reach * T[:3, 2]
+        return bool(np.all(p >= low) and np.all(p <= high))
+
+    return inside
+
+
+MBM = DATA / "motion_bench_maker"
+# MotionBenchMaker's scenes (tests/data/motion_bench_maker/README.md: their objects moved by the
+# Panda problems' base offsets); targets with the hand inside, 2 cm from the boards: the
+# bookshelf's lower shelf (boards at z 0.28–0.32 and 0.58–0.62, sides |y| ≥ 0.48, front
+# x = 0.6), the cage (front bars x 0.43–0.47, back x ≥ 1.13, sides |y| ≥ 0.33, floor
+# z ≤ 0.28, cap z ≥ 0.95).
+REGIONS = {"narrow": in_slot,
+           "mbm_shelf": _tool_inside((0.62, -0.46, 0.34), (1.78, 0.46, 0.56)),
+           "mbm_cage": _tool_inside((0.49, -0.31, 0.30), (1.11, 0.31, 0.93))}
+
+
 def scenes() -> dict[str, Scene]:
     return {"collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
             "collision_test": Scene.from_yaml(DATA / "curobo" / "collision_test.yml"),
-            "narrow": narrow_scene()}
+            "narrow": narrow_scene(),
+            "mbm_shelf": Scene.from_yaml(MBM / "bookshelf_small.yml"),
+            "mbm_cage": Scene.from_yaml(MBM / "cage.yml")}
 
 
 def robot(name: str):
@@ -211,7 +239,7 @@ def _main() -> None:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
     p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
-                                                   "narrow"])
+                                                   "narrow", "mbm_shelf", "mbm_cage"])
     p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik", "mink"])
     p.add_argument("--mink-tries", type=int, default=5, help="mink's random starts")
     p.add_argument("--no-coal", dest="coal", action="store_false",
@@ -228,7 +256,7 @@ def _main() -> None:
             goal = goals.Clearance(scene, margin=args.margin, ignore_world=IGNORE[name])
             target_seed, solver_seed = root.spawn(2)
             Ts, draws = targets(chain, model, np.random.default_rng(target_seed), args.targets,
-                                in_slot if scene_name == "narrow" else None)
+                                REGIONS.get(scene_name))
             eosma.solve_ik(chain, Ts[0], goals=[goal], seed=0)  # compile outside the clock
             eosma.solve_ik(chain, Ts[0], seed=0)
             solvers = {"eosma": lambda T, s, c=chain, g=goal: run_eosma(c, g, T, s)}

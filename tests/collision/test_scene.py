@@ -12,6 +12,7 @@ from eosma import Scene
 from eosma.collision.scene import BOX, CAPSULE, CYLINDER, HALFSPACE, SPHERE, SceneError
 
 CUROBO = Path(__file__).resolve().parents[1] / "data" / "curobo"
+MBM = CUROBO.parent / "motion_bench_maker"
 
 
 def test_curobo_world_files_parse():
@@ -32,6 +33,27 @@ def test_curobo_world_files_parse():
     assert np.allclose(pose[i, :, 3], [0.5, 0.0, 0.3]) and np.allclose(pose[i, :, 2], [0, 0, 1])
     j = prim.names.index("sphere2")
     assert k[j] == SPHERE and np.array_equal(pose[j, :, 3], [-0.5, 0.1, 0.1])
+
+
+def test_motion_bench_maker_scenes_keep_their_source_sizes_and_offsets():
+    """MotionBenchMaker's objects (MoveIt: box full sizes, cylinder [height, radius]) moved by
+    the Panda problems' base offsets: bookshelf_small (0.2, 0, -0.7), cage (0, 0, -0.18)."""
+    shelf = Scene.from_yaml(MBM / "bookshelf_small.yml")
+    k, pose, dims = shelf.arrays()
+    assert list(k).count(BOX) == 4 and list(k).count(CYLINDER) == 3 and len(shelf) == 7
+    i = shelf.names.index("Can1")  # [0.14, 0.03] at (0.9, 0, 1.08)
+    assert k[i] == CYLINDER and np.allclose(dims[i, :2], [0.03, 0.07])
+    assert np.allclose(pose[i, :, 3], [1.1, 0.0, 0.38])
+    j = shelf.names.index("side_left")  # [1.2, 0.04, 0.34] at (1, -0.5, 1.15)
+    assert np.allclose(dims[j], [0.6, 0.02, 0.17]) and np.allclose(pose[j, :, 3],
+                                                                   [1.2, -0.5, 0.45])
+    cage = Scene.from_yaml(MBM / "cage.yml")
+    k, pose, dims = cage.arrays()
+    assert list(k) == [BOX] * 8
+    j = cage.names.index("side_back")  # [0.04, 0.7, 0.7] at (1.15, 0, 0.8)
+    assert np.allclose(dims[j], [0.02, 0.35, 0.35]) and np.allclose(pose[j, :, 3],
+                                                                    [1.15, 0.0, 0.62])
+    assert all(np.array_equal(pose[n, :, :3], np.eye(3)) for n in range(len(cage)))
 
 
 def test_poses_follow_curobo_quaternion_order():
