@@ -26,7 +26,9 @@ Solvers:
 Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
 fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
 cuRobo's ``collision_table`` and ``collision_test``; ``narrow`` (this file: a shelf slot
-32 cm high, its targets with the flange inside the slot); MotionBenchMaker's ``mbm_shelf``
+32 cm high, its targets with the flange inside the slot); ``window`` (this file: a wall with a
+square window 28 cm wide for the Panda, 25 cm for the iiwa 14, the hand behind it and low;
+rejection sampling fails often there); MotionBenchMaker's ``mbm_shelf``
 (bookshelf_small) and ``mbm_cage`` (cage) in the Panda's base frame
 (``tests/data/motion_bench_maker``), their targets with the hand inside (``REGIONS``; the
 iiwa 14 on the Panda's base). The base links that stand on the
@@ -76,6 +78,40 @@ def narrow_scene() -> Scene:
     return s
 
 
+# The window's side for each arm, the scene's one tuned size (the solvers untouched): the
+# links' radii and lengths differ, so one size is impassable for one arm or wide for the other.
+# Measured with seed-0 targets (30 per side): at Panda 0.26 m and iiwa 14 0.24 m the arm no
+# longer passes (one target in 8 M draws); eosma's plain solve from 50 seeds found a clear
+# answer for 90 % of the targets at Panda 0.30 m and iiwa 14 0.26 m, 80 % at Panda 0.29 m,
+# 80 % at Panda 0.28 m and 73 % at iiwa 14 0.25 m, the sides kept (a target there costs
+# ~1.3·10⁵ and ~1.6·10⁵ random draws).
+WINDOW = {"panda": 0.28, "iiwa14": 0.25}
+
+
+def window_scene(side: float) -> Scene:
+    """cuRobo's collision_test table and a wall 2 cm thick at x = 0.21–0.23 m (1.6 m wide, up to
+    1.2 m) with a square window of ``side`` centred at (0.22, 0, 0.45): the forearm passes
+    it, the hand reaches down behind it (``behind_window``), so few elbow angles of a target's
+    self-motion (and few IK branches) are clear: the narrow scene in which rejection sampling
+    fails often. The wall's near face is 0.21 m from the base's axis, so the shoulder
+    (z 0.33 m for the Panda, 0.36 m for the iiwa 14) stands in front of the window."""
+    s = Scene().add_box("table", (1.4, 1.4, 0.05), [0.0, 0.0, -0.05, 1, 0, 0, 0])
+    x, z, half, top, floor = 0.22, 0.45, 0.8, 1.2, -0.025
+    lo, hi, w = z - side / 2, z + side / 2, half - side / 2
+    s.add_box("wall_below", (0.02, 2 * half, lo - floor), [x, 0.0, (lo + floor) / 2, 1, 0, 0, 0])
+    s.add_box("wall_above", (0.02, 2 * half, top - hi), [x, 0.0, (top + hi) / 2, 1, 0, 0, 0])
+    s.add_box("wall_right", (0.02, w, side), [x, -(side + w) / 2, z, 1, 0, 0, 0])
+    s.add_box("wall_left", (0.02, w, side), [x, (side + w) / 2, z, 1, 0, 0, 0])
+    return s
+
+
+def behind_window(T: np.ndarray) -> bool:
+    """The window scene's targets: the hand (10 cm out along the flange's z) 15 cm behind the
+    wall and at most 0.2 m high."""
+    p = T[:3, 3] + 0.1 * T[:3, 2]
+    return bool(p[0] >= 0.37 and p[2] <= 0.2)
+
+
 def in_slot(T: np.ndarray) -> bool:
     """The narrow scene's targets: the flange inside the shelf slot."""
     x, y, z = T[:3, 3]
@@ -100,13 +136,15 @@ MBM = DATA / "motion_bench_maker"
 # bookshelf's lower shelf (boards at z 0.28–0.32 and 0.58–0.62, sides |y| ≥ 0.48, front
 # x = 0.6), the cage (front bars x 0.43–0.47, back x ≥ 1.13, sides |y| ≥ 0.33, floor
 # z ≤ 0.28, cap z ≥ 0.95).
-REGIONS = {"narrow": in_slot,
+REGIONS = {"narrow": in_slot, "window": behind_window,
            "mbm_shelf": _tool_inside((0.62, -0.46, 0.34), (1.78, 0.46, 0.56)),
            "mbm_cage": _tool_inside((0.49, -0.31, 0.30), (1.11, 0.31, 0.93))}
 
 
-def scenes() -> dict[str, Scene]:
-    return {"collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
+def scenes(name: str) -> dict[str, Scene]:
+    """The scenes for the arm ``name`` (the window sized to it)."""
+    return {"window": window_scene(WINDOW[name]),
+            "collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
             "collision_test": Scene.from_yaml(DATA / "curobo" / "collision_test.yml"),
             "narrow": narrow_scene(),
             "mbm_shelf": Scene.from_yaml(MBM / "bookshelf_small.yml"),
@@ -121,17 +159,16 @@ def robot(name: str):
     return eosma.get_robot(name)
 
 
-def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_000):
+def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=40_000_000):
     """FK of random joints ≥ ``clear`` apart everywhere (cuRobo's protocol), and with
     ``where`` only poses it accepts."""
     out, draws = [], 0
     while len(out) < count and draws < max_draws:
         Q = chain.random_q(rng, 256)
         draws += 256
-        for q in Q:
+        for q, T in zip(Q, chain.fk(Q), strict=True):  # one FK call for the 256
             if len(out) >= count:
                 break
-            T = chain.fk(q)
             if (where is None or where(T)) and model.distances(q).min_distance >= clear:
                 out.append(T)
     return out, draws
@@ -232,14 +269,15 @@ def main() -> None:
 
 def _main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--targets", type=int, default=50)
+    p.add_argument("--targets", type=int, default=100)
     p.add_argument("--margin", type=float, default=0.01)
     p.add_argument("--tol", type=float, default=1e-9)
     p.add_argument("--tries", type=int, default=50, help="rejection sampling's starts")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
     p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
-                                                   "narrow", "mbm_shelf", "mbm_cage"])
+                                                   "narrow", "window", "mbm_shelf",
+                                                   "mbm_cage"])
     p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik", "mink"])
     p.add_argument("--mink-tries", type=int, default=5, help="mink's random starts")
     p.add_argument("--no-coal", dest="coal", action="store_false",
@@ -251,7 +289,7 @@ def _main() -> None:
     for name in args.robots:
         chain = robot(name)
         for scene_name in args.scenes:
-            scene = scenes()[scene_name]
+            scene = scenes(name)[scene_name]
             model = CollisionModel(chain, scene, ignore_world=IGNORE[name])
             goal = goals.Clearance(scene, margin=args.margin, ignore_world=IGNORE[name])
             target_seed, solver_seed = root.spawn(2)
@@ -268,7 +306,9 @@ def _main() -> None:
                                  args.mink_tries))
             coal_check = CoalClearance(model) if args.coal else None
             other_fk = pinocchio_fk(name)
-            eosma.solve_ik_batch(chain, np.stack(Ts[:2]), goals=[goal], seed=0)  # compile
+            # compile outside the clock, on the same rows: a kernel that only some rows reach
+            # (the global phase) compiles on its first use
+            eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
             t0 = time.perf_counter()
             batch = eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
             batch_s = time.perf_counter() - t0
