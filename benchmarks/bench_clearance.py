@@ -42,6 +42,15 @@ machine is shared, so read ratios.
 
 (``data/clearance.json``: the shared 2-core x86-64 development machine, one thread, 100
 targets per scene, seed 0.)
+
+``--batch N`` measures only the thread rates: per robot and scene, N targets (drawn as above,
+from their own seed) in one ``solve_ik_batch(chain, targets, goals=[Clearance])`` call, timed
+on 1 thread and on ``NUMBA_NUM_THREADS`` in the same process (``--reps`` calls each, in turn;
+medians), the answers checked to be the same on either count and scored as above:
+
+    NUMBA_NUM_THREADS=2 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py \
+        --batch 2000 --scenes collision_table collision_test mbm_shelf mbm_cage \
+        --json benchmarks/data/clearance_batch.json
 """
 
 from __future__ import annotations
@@ -262,6 +271,51 @@ def peers(name, chain, model, margin, tries, seed, which, scene=None, mink_tries
     return out
 
 
+def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
+    """One ``solve_ik_batch`` call with ``[Clearance]`` on ``count`` targets, timed on 1 thread
+    and on all of numba's (``NUMBA_NUM_THREADS``) in the same process, ``reps`` times each in
+    turn (1, 2, 1, 2, …); the answers must be the same on either thread count."""
+    import numba
+
+    chain = robot(name)
+    scene = scenes(name)[scene_name]
+    model = CollisionModel(chain, scene, ignore_world=IGNORE[name])
+    goal = goals.Clearance(scene, margin=margin, ignore_world=IGNORE[name])
+    target_seed = np.random.SeedSequence([seed, 27]).spawn(1)[0]
+    Ts, draws = targets(chain, model, np.random.default_rng(target_seed), count,
+                        REGIONS.get(scene_name))
+    Ts = np.stack(Ts)
+    most = numba.config.NUMBA_NUM_THREADS
+    counts = sorted({1, most})
+    eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)  # compile outside the clock
+    times, answers = {t: [] for t in counts}, {}
+    for _ in range(reps):
+        for t in counts:
+            numba.set_num_threads(t)
+            t0 = time.perf_counter()
+            res = eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)
+            times[t].append(time.perf_counter() - t0)
+            answers.setdefault(t, res.q)
+    numba.set_num_threads(most)
+    same = all(np.array_equal(answers[t], answers[1], equal_nan=True) for t in counts)
+    coal_check, other_fk = CoalClearance(model) if coal else None, pinocchio_fk(name)
+    results = [score(chain, model, coal_check, q, T, margin, tol, other_fk)
+               for q, T in zip(answers[1], Ts, strict=True)]
+    clears = [c for good, c in results if good]
+    row = {"robot": name, "scene": scene_name, "solver": "eosma-batch-threads",
+           "targets": len(Ts), "target_draws": draws, "reps": reps,
+           "success": sum(g for g, _ in results) / len(Ts),
+           "min_clearance_m": min(clears) if clears else None, "same_answers": same}
+    for t in counts:
+        med = float(np.median(times[t]))
+        row[f"threads_{t}_s"] = med
+        row[f"threads_{t}_solves_per_s"] = len(Ts) / med
+    print(f"{name:7s} {scene_name:15s} batch of {len(Ts)}: success {row['success']:6.1%}, "
+          + ", ".join(f"{t} thread{'s' * (t > 1)} {row[f'threads_{t}_solves_per_s']:,.0f}/s"
+                      for t in counts) + f", same answers: {same}", flush=True)
+    return row
+
+
 def main() -> None:
     with compiled_only():  # plain pose solves compiled from the first (no Python twins)
         _main()
@@ -283,8 +337,20 @@ def _main() -> None:
     p.add_argument("--no-coal", dest="coal", action="store_false",
                    help="clearance by eosma's CollisionModel only")
     p.add_argument("--json", type=Path)
+    p.add_argument("--batch", type=int, default=0, metavar="N",
+                   help="only the thread rates: one solve_ik_batch call on N targets a scene, "
+                        "1 thread against NUMBA_NUM_THREADS")
+    p.add_argument("--reps", type=int, default=3, help="--batch's timed calls per count")
     args = p.parse_args()
     rows = []
+    if args.batch:
+        for name in args.robots:
+            for scene_name in args.scenes:
+                rows.append(batch_rates(name, scene_name, args.batch, args.reps, args.seed,
+                                        args.margin, args.tol, args.coal))
+        if args.json:
+            args.json.write_text(json.dumps(rows, indent=1))
+        return
     root = np.random.SeedSequence(args.seed)
     for name in args.robots:
         chain = robot(name)
