@@ -198,3 +198,43 @@ def test_the_robot_s_pairs_are_its_placed_shapes_pairs(robot):
         for m, (i, j) in enumerate(geo.pairs):
             ref = brute.segment_segment(a[i], b[i], a[j], b[j]) - geo.radius[i] - geo.radius[j]
             assert rep.values[geo.n_shapes * W + m] == pytest.approx(ref, abs=1e-12)
+
+
+@pytest.mark.parametrize("robot", ["panda", "iiwa14"])
+def test_a_finite_band_keeps_far_pairs_at_lower_bounds_and_the_rest_exact(robot):
+    """With the repair's finite band, band_distances may leave a far pair at a lower bound of
+    its distance, but what the repair reads is the exact loop's: the rows closer than the
+    band (their pairs, distances and gradients), the smallest distance and its first pair;
+    with band ±inf every distance is exact. Boxes near the arm and random joints, many in
+    contact, so that both branches run."""
+    from eosma.collision._kernels import band_distances
+
+    rng = np.random.default_rng(5)
+    chain = eosma.get_robot(robot)
+    kept = 0
+    for _ in range(40):
+        q = chain.random_q(rng)
+        scene = Scene.from_yaml(CUROBO / "collision_test.yml")
+        scene.add_box("near", (0.1, 0.3, 0.2), [*(chain.fk(q)[:3, 3] + rng.normal(scale=0.1,
+                                                                                     size=3)),
+                                                1, 0, 0, 0])
+        model = CollisionModel(chain, scene)
+        exact = model.distances(q, gradient=True)
+        args = (chain.frames, chain.joint_types, q, model.geometry.body, model.ends,
+                model.geometry.radius, model.checked, model.pairs_self, model.kind,
+                model.pose, model.dims)
+        P = model.n_pairs
+        for band in (-np.inf, np.inf, 0.0, 0.015, 0.1):
+            d, G = np.empty(P), np.empty((P, chain.dof))
+            idx = np.empty(P, dtype=np.int64)
+            count = band_distances(*args, d, G, idx, band)
+            rows = np.flatnonzero(exact.values < band)
+            assert count == len(rows) and np.array_equal(idx[:count], rows)
+            assert np.array_equal(G[:count], exact.gradient[rows])
+            assert np.array_equal(d[rows], exact.values[rows])
+            assert d.min() == exact.min_distance and np.argmin(d) == np.argmin(exact.values)
+            assert np.all(d <= exact.values)
+            if np.isinf(band):
+                assert np.array_equal(d, exact.values)
+            kept += int(np.sum(d < exact.values))
+    assert kept > 1000  # far pairs were left at their bounds

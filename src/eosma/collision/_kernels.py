@@ -17,8 +17,12 @@ import numpy as np
 
 from eosma._jit import njit
 from eosma.collision._cylinder import core_distance
-from eosma.collision._primitives import segment_segment
+from eosma.collision._primitives import BOX, _box_gap2, segment_segment
 from eosma.kinematics._kernels import REVOLUTE, sincos
+
+# a lower bound's margin below the bound's rounded value (m): far above its rounding, far
+# below any band, so a pair kept at its bound is farther than the bound
+_BOUND_SLACK = 1e-9
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inner=True)
@@ -79,6 +83,15 @@ def _add_row(G, k, sign, body, px, py, pz, nx, ny, nz, F, jtypes):
         G[k, j] += sign * (nx * vx + ny * vy + nz * vz)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _far(bound, band, low):
+    """Whether a pair whose distance is at least ``bound`` can be left at that bound: with a
+    finite ``band`` (the repair's rows), when it is positive, not closer than ``band`` and
+    not closer than ``low``, the smallest distance computed before it (so neither a band
+    row, nor the first smallest distance, nor a NaN)."""
+    return bound > 0.0 and bound >= band and bound >= low and band > -np.inf and band < np.inf
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind, wpose,
                    wdims, d, G, idx, band):
@@ -86,20 +99,31 @@ def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind,
     pair at ``i·W + w``, then the self ``pairs`` (K, 2). The gradient rows of the pairs
     closer than ``band`` go, packed in pair order, into ``G`` and their pair indices into
     ``idx``; returns how many (``band`` = −inf: none, +inf: every pair, ``G``'s rows in pair
-    order). ``ends`` (S, 6) holds each shape's two ends in its body frame."""
+    order). ``ends`` (S, 6) holds each shape's two ends in its body frame.
+
+    With a finite ``band`` a pair whose cheap lower bound (the shapes' bounding spheres,
+    :data:`_BOUND_SLACK` below the distance of their centres; a box obstacle's exact
+    distance from the segment's midpoint, less its half length) is positive, at least
+    ``band`` and at least the smallest distance before it keeps that bound in ``d``: the
+    rows, their indices and distances, the smallest distance and its first pair are those
+    of the exact distances (every pair exact with ``band`` ±inf)."""
     n = jtypes.shape[0]
     S = body.shape[0]
     W = wkind.shape[0]
     F = np.empty((n + 1, 3, 4))
     _body_frames(frames, jtypes, q, F)
     P = np.empty((S, 6))  # the shapes' ends in the world
+    half = np.empty(S)  # their half lengths
     for s in range(S):
         Fb = F[body[s]]
         for e in range(2):
             x, y, z = ends[s, 3 * e], ends[s, 3 * e + 1], ends[s, 3 * e + 2]
             for r in range(3):
                 P[s, 3 * e + r] = Fb[r, 0] * x + Fb[r, 1] * y + Fb[r, 2] * z + Fb[r, 3]
+        hx, hy, hz = P[s, 3] - P[s, 0], P[s, 4] - P[s, 1], P[s, 5] - P[s, 2]
+        half[s] = 0.5 * math.sqrt(hx * hx + hy * hy + hz * hz)
     count = 0
+    low = np.inf  # the smallest distance computed so far
     C = checked.shape[0]
     loc = np.empty(6)
     for i in range(C):
@@ -107,11 +131,20 @@ def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind,
         for w in range(W):
             T = wpose[w]
             _to_local(T, P[s], loc)
+            k = i * W + w
+            if wkind[w] == BOX:
+                gap = math.sqrt(_box_gap2(0.5 * (loc[0] + loc[3]), 0.5 * (loc[1] + loc[4]),
+                                          0.5 * (loc[2] + loc[5]), wdims[w, 0], wdims[w, 1],
+                                          wdims[w, 2]))
+                bound = gap - half[s] - radius[s] - _BOUND_SLACK
+                if _far(bound, band, low):
+                    d[k] = bound
+                    continue
             dist, l0, l1, l2, t = core_distance(wkind[w], loc[0], loc[1], loc[2], loc[3],
                                                 loc[4], loc[5], wdims[w, 0], wdims[w, 1],
                                                 wdims[w, 2])
-            k = i * W + w
             d[k] = dist - radius[s]
+            low = min(low, d[k])
             if d[k] < band or band == np.inf:
                 idx[count] = k
                 G[count, :] = 0.0
@@ -125,6 +158,15 @@ def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind,
                 count += 1
     for m in range(pairs.shape[0]):
         i, j = pairs[m, 0], pairs[m, 1]
+        k = C * W + m
+        cx = 0.5 * (P[i, 0] + P[i, 3] - P[j, 0] - P[j, 3])
+        cy = 0.5 * (P[i, 1] + P[i, 4] - P[j, 1] - P[j, 4])
+        cz = 0.5 * (P[i, 2] + P[i, 5] - P[j, 2] - P[j, 5])
+        bound = (math.sqrt(cx * cx + cy * cy + cz * cz) - half[i] - half[j] - radius[i]
+                 - radius[j] - _BOUND_SLACK)
+        if _far(bound, band, low):
+            d[k] = bound
+            continue
         u, v = segment_segment(P[i, 0], P[i, 1], P[i, 2], P[i, 3], P[i, 4], P[i, 5],
                                P[j, 0], P[j, 1], P[j, 2], P[j, 3], P[j, 4], P[j, 5])
         pix = P[i, 0] + u * (P[i, 3] - P[i, 0])
@@ -135,8 +177,8 @@ def band_distances(frames, jtypes, q, body, ends, radius, checked, pairs, wkind,
         pjz = P[j, 2] + v * (P[j, 5] - P[j, 2])
         dx, dy, dz = pix - pjx, piy - pjy, piz - pjz
         g = math.sqrt(dx * dx + dy * dy + dz * dz)
-        k = C * W + m
         d[k] = g - radius[i] - radius[j]
+        low = min(low, d[k])
         if d[k] < band or band == np.inf:
             idx[count] = k
             G[count, :] = 0.0
