@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -289,6 +290,7 @@ def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
     counts = sorted({1, most})
     eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)  # compile outside the clock
     times, answers = {t: [] for t in counts}, {}
+    load_before = os.getloadavg()[0]  # other jobs on a shared machine take cores too
     for _ in range(reps):
         for t in counts:
             numba.set_num_threads(t)
@@ -305,14 +307,16 @@ def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
     row = {"robot": name, "scene": scene_name, "solver": "eosma-batch-threads",
            "targets": len(Ts), "target_draws": draws, "reps": reps,
            "success": sum(g for g, _ in results) / len(Ts),
-           "min_clearance_m": min(clears) if clears else None, "same_answers": same}
+           "min_clearance_m": min(clears) if clears else None, "same_answers": same,
+           "load_avg_1min": [load_before, os.getloadavg()[0]]}
     for t in counts:
         med = float(np.median(times[t]))
         row[f"threads_{t}_s"] = med
         row[f"threads_{t}_solves_per_s"] = len(Ts) / med
     print(f"{name:7s} {scene_name:15s} batch of {len(Ts)}: success {row['success']:6.1%}, "
           + ", ".join(f"{t} thread{'s' * (t > 1)} {row[f'threads_{t}_solves_per_s']:,.0f}/s"
-                      for t in counts) + f", same answers: {same}", flush=True)
+                      for t in counts)
+          + f", same answers: {same}, load average {load_before:.1f}", flush=True)
     return row
 
 
