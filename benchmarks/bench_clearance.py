@@ -46,7 +46,9 @@ targets per scene, seed 0.)
 ``--batch N`` measures only the thread rates: per robot and scene, N targets (drawn as above,
 from their own seed) in one ``solve_ik_batch(chain, targets, goals=[Clearance])`` call, timed
 on 1 thread and on ``NUMBA_NUM_THREADS`` in the same process (``--reps`` calls each, in turn;
-medians), the answers checked to be the same on either count and scored as above:
+medians of the wall time, and of the process's CPU time over all threads: on a machine whose
+cores other jobs share, the wall rate on 2 threads is what they leave), the answers checked
+to be the same on either count and scored as above:
 
     NUMBA_NUM_THREADS=2 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py \
         --batch 2000 --scenes collision_table collision_test mbm_shelf mbm_cage \
@@ -289,14 +291,15 @@ def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
     most = numba.config.NUMBA_NUM_THREADS
     counts = sorted({1, most})
     eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)  # compile outside the clock
-    times, answers = {t: [] for t in counts}, {}
+    times, cpu, answers = {t: [] for t in counts}, {t: [] for t in counts}, {}
     load_before = os.getloadavg()[0]  # other jobs on a shared machine take cores too
     for _ in range(reps):
         for t in counts:
             numba.set_num_threads(t)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             res = eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)
             times[t].append(time.perf_counter() - t0)
+            cpu[t].append(time.process_time() - c0)
             answers.setdefault(t, res.q)
     numba.set_num_threads(most)
     same = all(np.array_equal(answers[t], answers[1], equal_nan=True) for t in counts)
@@ -313,9 +316,10 @@ def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
         med = float(np.median(times[t]))
         row[f"threads_{t}_s"] = med
         row[f"threads_{t}_solves_per_s"] = len(Ts) / med
+        row[f"threads_{t}_cpu_s"] = float(np.median(cpu[t]))  # all threads' CPU time
     print(f"{name:7s} {scene_name:15s} batch of {len(Ts)}: success {row['success']:6.1%}, "
-          + ", ".join(f"{t} thread{'s' * (t > 1)} {row[f'threads_{t}_solves_per_s']:,.0f}/s"
-                      for t in counts)
+          + ", ".join(f"{t} thread{'s' * (t > 1)} {row[f'threads_{t}_solves_per_s']:,.0f}/s "
+                      f"(CPU {row[f'threads_{t}_cpu_s']:.3f} s)" for t in counts)
           + f", same answers: {same}, load average {load_before:.1f}", flush=True)
     return row
 
