@@ -53,6 +53,9 @@ to be the same on either count and scored as above:
     NUMBA_NUM_THREADS=2 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py \
         --batch 2000 --scenes collision_table collision_test mbm_shelf mbm_cage \
         --json benchmarks/data/clearance_batch.json
+
+(``data/clearance_batch.json``: the same machine, 2,000 targets a scene, 5 calls each, seed 0;
+each row's load average says how busy the machine was.)
 """
 
 from __future__ import annotations
@@ -102,8 +105,10 @@ WINDOW = {"panda": 0.28, "iiwa14": 0.25}
 
 def window_scene(side: float) -> Scene:
     """cuRobo's collision_test table and a wall 2 cm thick at x = 0.21–0.23 m (1.6 m wide, up to
-    1.2 m) with a square window of ``side`` centred at (0.22, 0, 0.45): the forearm passes
-    it, the hand reaches down behind it (``behind_window``), so few elbow angles of a target's
+    1.2 m) with a square window of ``side`` centred at (0.22, 0, 0.45): the upper arm passes
+    it (in 15 of its 2 cm-clear draws the middle of the elbow link, panda_link4 or
+    lbr_iiwa_link_4, lies 0.30–0.44 m out, behind the wall), the hand
+    reaches down behind it (``behind_window``), so few elbow angles of a target's
     self-motion (and few IK branches) are clear: the narrow scene in which rejection sampling
     fails often. The wall's near face is 0.21 m from the base's axis, so the shoulder
     (z 0.33 m for the Panda, 0.36 m for the iiwa 14) stands in front of the window."""
