@@ -25,8 +25,13 @@ Solvers:
 
 Robots: the Panda from example-robot-data's ``panda_collision.urdf`` (spheres and cylinders,
 fingers 4 cm open) with ``panda.srdf``, and the iiwa 14 with eosma's built-in capsules. Scenes:
-cuRobo's ``collision_table`` and ``collision_test`` and ``narrow`` (this file: a shelf slot
-32 cm high, its targets with the flange inside the slot). The base links that stand on the
+cuRobo's ``collision_table`` and ``collision_test``; ``narrow`` (this file: a shelf slot
+32 cm high, its targets with the flange inside the slot); ``window`` (this file: a wall with a
+square window 28 cm wide for the Panda, 25 cm for the iiwa 14, the hand behind it and low;
+rejection sampling fails often there); MotionBenchMaker's ``mbm_shelf``
+(bookshelf_small) and ``mbm_cage`` (cage) in the Panda's base frame
+(``tests/data/motion_bench_maker``), their targets with the hand inside (``REGIONS``; the
+iiwa 14 on the Panda's base). The base links that stand on the
 table are not checked against the world (``IGNORE``). eosma runs compiled throughout (no
 Python twins, :mod:`eosma._tiers`), compiled before the clock starts. Time: perf_counter
 around one Python call (the peers' retries included), medians and 95th percentiles; the
@@ -37,12 +42,27 @@ machine is shared, so read ratios.
 
 (``data/clearance.json``: the shared 2-core x86-64 development machine, one thread, 100
 targets per scene, seed 0.)
+
+``--batch N`` measures only the thread rates: per robot and scene, N targets (drawn as above,
+from their own seed) in one ``solve_ik_batch(chain, targets, goals=[Clearance])`` call, timed
+on 1 thread and on ``NUMBA_NUM_THREADS`` in the same process (``--reps`` calls each, in turn;
+medians of the wall time, and of the process's CPU time over all threads: on a machine whose
+cores other jobs share, the wall rate on 2 threads is what they leave), the answers checked
+to be the same on either count and scored as above:
+
+    NUMBA_NUM_THREADS=2 PYTHONPATH=src /work/benchvenv/bin/python benchmarks/bench_clearance.py \
+        --batch 2000 --scenes collision_table collision_test mbm_shelf mbm_cage \
+        --json benchmarks/data/clearance_batch.json
+
+(``data/clearance_batch.json``: the same machine, 2,000 targets a scene, 5 calls each, seed 0;
+each row's load average says how busy the machine was.)
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -73,16 +93,79 @@ def narrow_scene() -> Scene:
     return s
 
 
+# The window's side for each arm, the scene's one tuned size (the solvers untouched): the
+# links' radii and lengths differ, so one size is impassable for one arm or wide for the other.
+# Measured with seed-0 targets (30 per side): at Panda 0.26 m and iiwa 14 0.24 m the arm no
+# longer passes (one target in 8 M draws); eosma's plain solve from 50 seeds found a clear
+# answer for 90 % of the targets at Panda 0.30 m and iiwa 14 0.26 m, 80 % at Panda 0.29 m,
+# 80 % at Panda 0.28 m and 73 % at iiwa 14 0.25 m, the sides kept (a target there costs
+# ~1.3·10⁵ and ~1.6·10⁵ random draws).
+WINDOW = {"panda": 0.28, "iiwa14": 0.25}
+
+
+def window_scene(side: float) -> Scene:
+    """cuRobo's collision_test table and a wall 2 cm thick at x = 0.21–0.23 m (1.6 m wide, up to
+    1.2 m) with a square window of ``side`` centred at (0.22, 0, 0.45): the upper arm passes
+    it (in 15 of its 2 cm-clear draws the middle of the elbow link, panda_link4 or
+    lbr_iiwa_link_4, lies 0.30–0.44 m out, behind the wall), the hand
+    reaches down behind it (``behind_window``), so few elbow angles of a target's
+    self-motion (and few IK branches) are clear: the narrow scene in which rejection sampling
+    fails often. The wall's near face is 0.21 m from the base's axis, so the shoulder
+    (z 0.33 m for the Panda, 0.36 m for the iiwa 14) stands in front of the window."""
+    s = Scene().add_box("table", (1.4, 1.4, 0.05), [0.0, 0.0, -0.05, 1, 0, 0, 0])
+    x, z, half, top, floor = 0.22, 0.45, 0.8, 1.2, -0.025
+    lo, hi, w = z - side / 2, z + side / 2, half - side / 2
+    s.add_box("wall_below", (0.02, 2 * half, lo - floor), [x, 0.0, (lo + floor) / 2, 1, 0, 0, 0])
+    s.add_box("wall_above", (0.02, 2 * half, top - hi), [x, 0.0, (top + hi) / 2, 1, 0, 0, 0])
+    s.add_box("wall_right", (0.02, w, side), [x, -(side + w) / 2, z, 1, 0, 0, 0])
+    s.add_box("wall_left", (0.02, w, side), [x, (side + w) / 2, z, 1, 0, 0, 0])
+    return s
+
+
+def behind_window(T: np.ndarray) -> bool:
+    """The window scene's targets: the hand (10 cm out along the flange's z) 15 cm behind the
+    wall and at most 0.2 m high."""
+    p = T[:3, 3] + 0.1 * T[:3, 2]
+    return bool(p[0] >= 0.37 and p[2] <= 0.2)
+
+
 def in_slot(T: np.ndarray) -> bool:
     """The narrow scene's targets: the flange inside the shelf slot."""
     x, y, z = T[:3, 3]
     return bool(0.45 <= x <= 0.75 and abs(y) <= 0.3 and 0.30 <= z <= 0.52)
 
 
-def scenes() -> dict[str, Scene]:
-    return {"collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
+def _tool_inside(low, high, reach=0.1):
+    """A region test: the point ``reach`` out along the flange's z axis (between the Panda's
+    fingers) inside the box [low, high]."""
+    low, high = np.asarray(low), np.asarray(high)
+
+    def inside(T: np.ndarray) -> bool:
+        p = T[:3, 3] + reach * T[:3, 2]
+        return bool(np.all(p >= low) and np.all(p <= high))
+
+    return inside
+
+
+MBM = DATA / "motion_bench_maker"
+# MotionBenchMaker's scenes (tests/data/motion_bench_maker/README.md: their objects moved by the
+# Panda problems' base offsets); targets with the hand inside, 2 cm from the boards: the
+# bookshelf's lower shelf (boards at z 0.28–0.32 and 0.58–0.62, sides |y| ≥ 0.48, front
+# x = 0.6), the cage (front bars x 0.43–0.47, back x ≥ 1.13, sides |y| ≥ 0.33, floor
+# z ≤ 0.28, cap z ≥ 0.95).
+REGIONS = {"narrow": in_slot, "window": behind_window,
+           "mbm_shelf": _tool_inside((0.62, -0.46, 0.34), (1.78, 0.46, 0.56)),
+           "mbm_cage": _tool_inside((0.49, -0.31, 0.30), (1.11, 0.31, 0.93))}
+
+
+def scenes(name: str) -> dict[str, Scene]:
+    """The scenes for the arm ``name`` (the window sized to it)."""
+    return {"window": window_scene(WINDOW[name]),
+            "collision_table": Scene.from_yaml(DATA / "curobo" / "collision_table.yml"),
             "collision_test": Scene.from_yaml(DATA / "curobo" / "collision_test.yml"),
-            "narrow": narrow_scene()}
+            "narrow": narrow_scene(),
+            "mbm_shelf": Scene.from_yaml(MBM / "bookshelf_small.yml"),
+            "mbm_cage": Scene.from_yaml(MBM / "cage.yml")}
 
 
 def robot(name: str):
@@ -93,17 +176,16 @@ def robot(name: str):
     return eosma.get_robot(name)
 
 
-def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=4_000_000):
+def targets(chain, model, rng, count, where=None, clear=0.02, max_draws=40_000_000):
     """FK of random joints ≥ ``clear`` apart everywhere (cuRobo's protocol), and with
     ``where`` only poses it accepts."""
     out, draws = [], 0
     while len(out) < count and draws < max_draws:
         Q = chain.random_q(rng, 256)
         draws += 256
-        for q in Q:
+        for q, T in zip(Q, chain.fk(Q), strict=True):  # one FK call for the 256
             if len(out) >= count:
                 break
-            T = chain.fk(q)
             if (where is None or where(T)) and model.distances(q).min_distance >= clear:
                 out.append(T)
     return out, draws
@@ -197,6 +279,56 @@ def peers(name, chain, model, margin, tries, seed, which, scene=None, mink_tries
     return out
 
 
+def batch_rates(name, scene_name, count, reps, seed, margin, tol, coal):
+    """One ``solve_ik_batch`` call with ``[Clearance]`` on ``count`` targets, timed on 1 thread
+    and on all of numba's (``NUMBA_NUM_THREADS``) in the same process, ``reps`` times each in
+    turn (1, 2, 1, 2, …); the answers must be the same on either thread count."""
+    import numba
+
+    chain = robot(name)
+    scene = scenes(name)[scene_name]
+    model = CollisionModel(chain, scene, ignore_world=IGNORE[name])
+    goal = goals.Clearance(scene, margin=margin, ignore_world=IGNORE[name])
+    target_seed = np.random.SeedSequence([seed, 27]).spawn(1)[0]
+    Ts, draws = targets(chain, model, np.random.default_rng(target_seed), count,
+                        REGIONS.get(scene_name))
+    Ts = np.stack(Ts)
+    most = numba.config.NUMBA_NUM_THREADS
+    counts = sorted({1, most})
+    eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)  # compile outside the clock
+    times, cpu, answers = {t: [] for t in counts}, {t: [] for t in counts}, {}
+    load_before = os.getloadavg()[0]  # other jobs on a shared machine take cores too
+    for _ in range(reps):
+        for t in counts:
+            numba.set_num_threads(t)
+            t0, c0 = time.perf_counter(), time.process_time()
+            res = eosma.solve_ik_batch(chain, Ts, goals=[goal], seed=0)
+            times[t].append(time.perf_counter() - t0)
+            cpu[t].append(time.process_time() - c0)
+            answers.setdefault(t, res.q)
+    numba.set_num_threads(most)
+    same = all(np.array_equal(answers[t], answers[1], equal_nan=True) for t in counts)
+    coal_check, other_fk = CoalClearance(model) if coal else None, pinocchio_fk(name)
+    results = [score(chain, model, coal_check, q, T, margin, tol, other_fk)
+               for q, T in zip(answers[1], Ts, strict=True)]
+    clears = [c for good, c in results if good]
+    row = {"robot": name, "scene": scene_name, "solver": "eosma-batch-threads",
+           "targets": len(Ts), "target_draws": draws, "reps": reps,
+           "success": sum(g for g, _ in results) / len(Ts),
+           "min_clearance_m": min(clears) if clears else None, "same_answers": same,
+           "load_avg_1min": [load_before, os.getloadavg()[0]]}
+    for t in counts:
+        med = float(np.median(times[t]))
+        row[f"threads_{t}_s"] = med
+        row[f"threads_{t}_solves_per_s"] = len(Ts) / med
+        row[f"threads_{t}_cpu_s"] = float(np.median(cpu[t]))  # all threads' CPU time
+    print(f"{name:7s} {scene_name:15s} batch of {len(Ts)}: success {row['success']:6.1%}, "
+          + ", ".join(f"{t} thread{'s' * (t > 1)} {row[f'threads_{t}_solves_per_s']:,.0f}/s "
+                      f"(CPU {row[f'threads_{t}_cpu_s']:.3f} s)" for t in counts)
+          + f", same answers: {same}, load average {load_before:.1f}", flush=True)
+    return row
+
+
 def main() -> None:
     with compiled_only():  # plain pose solves compiled from the first (no Python twins)
         _main()
@@ -204,31 +336,44 @@ def main() -> None:
 
 def _main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--targets", type=int, default=50)
+    p.add_argument("--targets", type=int, default=100)
     p.add_argument("--margin", type=float, default=0.01)
     p.add_argument("--tol", type=float, default=1e-9)
     p.add_argument("--tries", type=int, default=50, help="rejection sampling's starts")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--robots", nargs="+", default=["panda", "iiwa14"])
     p.add_argument("--scenes", nargs="+", default=["collision_table", "collision_test",
-                                                   "narrow"])
+                                                   "narrow", "window", "mbm_shelf",
+                                                   "mbm_cage"])
     p.add_argument("--peers", nargs="*", default=["eosma-reject", "rtb", "tracik", "mink"])
     p.add_argument("--mink-tries", type=int, default=5, help="mink's random starts")
     p.add_argument("--no-coal", dest="coal", action="store_false",
                    help="clearance by eosma's CollisionModel only")
     p.add_argument("--json", type=Path)
+    p.add_argument("--batch", type=int, default=0, metavar="N",
+                   help="only the thread rates: one solve_ik_batch call on N targets a scene, "
+                        "1 thread against NUMBA_NUM_THREADS")
+    p.add_argument("--reps", type=int, default=3, help="--batch's timed calls per count")
     args = p.parse_args()
     rows = []
+    if args.batch:
+        for name in args.robots:
+            for scene_name in args.scenes:
+                rows.append(batch_rates(name, scene_name, args.batch, args.reps, args.seed,
+                                        args.margin, args.tol, args.coal))
+        if args.json:
+            args.json.write_text(json.dumps(rows, indent=1))
+        return
     root = np.random.SeedSequence(args.seed)
     for name in args.robots:
         chain = robot(name)
         for scene_name in args.scenes:
-            scene = scenes()[scene_name]
+            scene = scenes(name)[scene_name]
             model = CollisionModel(chain, scene, ignore_world=IGNORE[name])
             goal = goals.Clearance(scene, margin=args.margin, ignore_world=IGNORE[name])
             target_seed, solver_seed = root.spawn(2)
             Ts, draws = targets(chain, model, np.random.default_rng(target_seed), args.targets,
-                                in_slot if scene_name == "narrow" else None)
+                                REGIONS.get(scene_name))
             eosma.solve_ik(chain, Ts[0], goals=[goal], seed=0)  # compile outside the clock
             eosma.solve_ik(chain, Ts[0], seed=0)
             solvers = {"eosma": lambda T, s, c=chain, g=goal: run_eosma(c, g, T, s)}
@@ -240,7 +385,9 @@ def _main() -> None:
                                  args.mink_tries))
             coal_check = CoalClearance(model) if args.coal else None
             other_fk = pinocchio_fk(name)
-            eosma.solve_ik_batch(chain, np.stack(Ts[:2]), goals=[goal], seed=0)  # compile
+            # compile outside the clock, on the same rows: a kernel that only some rows reach
+            # (the global phase) compiles on its first use
+            eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
             t0 = time.perf_counter()
             batch = eosma.solve_ik_batch(chain, np.stack(Ts), goals=[goal], seed=0)
             batch_s = time.perf_counter() - t0
