@@ -202,22 +202,19 @@ def solve_path(chain: Chain, poses, *, q0=None, mode: str | None = None,
         sweeps_n = _held(chain, rows, use_rot, tol, Qn, fixed_n, GLOBAL_SWEEPS, errors_n, lead,
                          jumps)
         ok_n = free & (errors_n.max(axis=1) <= tol)
-        if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(jumps(Q), Q,
-                                                                           lead):
+        if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(jumps(Q), Q, lead):
             Q, success, sweeps, stage = Qn, ok_n, sweeps_n, "global"
             S[:, _solver.POS], S[:, _solver.ROT] = errors_n[:, 0], errors_n[:, 1]
         else:  # today's path: the greedy pass, smoothed
             raw = (Q.copy(), S.copy())
             fixed[0] = True
-            sweeps = _held(chain, rows, use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors, None,
-                           jumps)
+            sweeps = _held(chain, rows, use_rot, tol, Q, fixed, SMOOTH_SWEEPS, errors, None, jumps)
             S[:, _solver.POS], S[:, _solver.ROT] = errors[:, 0], errors[:, 1]
             if ok_n.sum() >= success.sum() and _rank(jumps(Qn), Qn, lead) < _rank(
                     jumps(Q), Q, lead):  # the smoothing spread a jump over more steps
                 Q, success, sweeps, stage = Qn, ok_n, sweeps_n, "global"
                 S[:, _solver.POS], S[:, _solver.ROT] = errors_n[:, 0], errors_n[:, 1]
-            if _rank(jumps(raw[0]), raw[0], lead)[0] < _rank(jumps(Q), Q,
-                                                                          lead)[0]:
+            if _rank(jumps(raw[0]), raw[0], lead)[0] < _rank(jumps(Q), Q, lead)[0]:
                 Q, S, sweeps, stage = raw[0], raw[1], 0, "greedy"  # fewer over the limits
                 success = _success(S, tol, use_rot) & np.array([b is None for b in bad])
     moves = np.diff(np.vstack([start, Q]), axis=0)
