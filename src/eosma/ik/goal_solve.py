@@ -25,9 +25,10 @@ seeds), 12 Panda poses, LimitMargin: 4 full walks of 32 solutions ended at 0.95â
 on 2 poses (the best branch's solutions were not among the 4 least costly before walking);
 16 short walks and 2 full ones reach at least it on all 12.
 
-How far the walks go (``/tmp``-style A/B, 30 random exact poses each of the Panda and the
-iiwa14, Manipulability and LimitMargin, the rules alternated pose by pose on a busy 2-core
-machine, against the best of 200 random exact solutions): :data:`DESCENT_STEPS` 25 instead of
+How far the walks go (an A/B script, 30 random exact poses each of the Panda and the iiwa14,
+Manipulability and LimitMargin, the rules alternated pose by pose on a busy 2-core machine,
+against the best of 200 random exact solutions; before the damping of
+:data:`eosma.ik.goal_lm.ERROR_DAMPING`): :data:`DESCENT_STEPS` 25 instead of
 100 (16 walks of 6 steps and 2 of 25, instead of 25 and 100) left the share of poses at
 least that best (at 1e-6 relative) unchanged in all four cases (100, 93.3, 96.7 and 93.3 %;
 the mean value ratio equal to 1e-6) and cut the median call by 15â€“40 % (Panda
