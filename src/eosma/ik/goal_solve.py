@@ -28,7 +28,7 @@ on 2 poses (the best branch's solutions were not among the 4 least costly before
 How far the walks go (an A/B script, 30 random exact poses each of the Panda and the iiwa14,
 Manipulability and LimitMargin, the rules alternated pose by pose on a busy 2-core machine,
 against the best of 200 random exact solutions; before the damping of
-:data:`eosma.ik.goal_lm.ERROR_DAMPING`): :data:`DESCENT_STEPS` 25 instead of
+``goal_lm.ERROR_DAMPING``): :data:`DESCENT_STEPS` 25 instead of
 100 (16 walks of 6 steps and 2 of 25, instead of 25 and 100) left the share of poses at
 least that best (at 1e-6 relative) unchanged in all four cases (100, 93.3, 96.7 and 93.3 %;
 the mean value ratio equal to 1e-6) and cut the median call by 15–40 % (Panda
