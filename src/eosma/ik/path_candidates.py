@@ -70,17 +70,18 @@ def follow(frames, jtypes, lb, ub, targets, use_rot, tol, seeds, first, pull, mo
             while 0 <= k < K and misses < MAX_MISSES:
                 for j in range(n):
                     goal[j] = q[j]  # the last answer, to go on from after a miss
+                predicted = False
                 if moving and momentum > 0.0:  # predictor: on along the last step
                     big = 0.0
                     for j in range(n):
                         big = max(big, abs(q[j] - last[j]))
-                    moving = big <= cap
-                if moving and momentum > 0.0:
-                    for j in range(n):
-                        q[j] = min(max(q[j] + momentum * (q[j] - last[j]), lb[j]), ub[j])
+                    if big <= cap:
+                        for j in range(n):
+                            q[j] = min(max(q[j] + momentum * (q[j] - last[j]), lb[j]), ub[j])
+                        predicted = True
                 pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k], np.int64(-1),
                                        use_rot, tol, np.int64(TRACK_STEPS))
-                if not (pos <= tol and ang <= tol) and moving and momentum > 0.0:
+                if predicted and not (pos <= tol and ang <= tol):
                     for j in range(n):
                         q[j] = goal[j]
                     pos, ang, _ = converge(frames, jtypes, q, lb, ub, targets[k],

@@ -242,15 +242,21 @@ def _repair_kinks(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_
     n = Q.shape[1]
     seeds = np.clip(Q[at] + rng.normal(0.0, KINK_SPREAD, (at.size, n)), chain.lower,
                     chain.upper)
-    r = n - (6 if args[5] else 3)
-    if KINK_FAN and r > 0:  # self-motion fans at the kinks themselves
-        dirs = _directions(rng, 2, r)
-        fk = np.repeat(kinks, len(dirs))
-        out, ok = _samples(chain, args[4], args[5], args[6], fk, np.ascontiguousarray(Q[fk]),
-                           np.tile(dirs, (kinks.size, 1)), KINK_FAN_STEP, KINK_FAN)
-        seeds = np.vstack([seeds, out[ok]])
-        at = np.concatenate([at, np.repeat(fk, KINK_FAN)[ok.ravel()]])
+    if KINK_FAN and n > (6 if args[5] else 3):  # self-motion fans at the kinks themselves
+        fan, fan_at = _fan(chain, args, Q, kinks, rng, KINK_FAN_STEP, KINK_FAN)
+        seeds = np.vstack([seeds, fan])
+        at = np.concatenate([at, fan_at])
     return _join_tracks(args, C, valid, Qg, seeds, at, limit, start, has_q0, median)
+
+
+def _fan(chain, args, Q, poses, rng, step, count):
+    """``count`` self-motion points each way (``step`` rad apart) from the chain Q at each of
+    ``poses``: (the points reached, the pose of each)."""
+    dirs = _directions(rng, 2, Q.shape[1] - (6 if args[5] else 3))
+    fk = np.repeat(poses, len(dirs))
+    out, ok = _samples(chain, args[4], args[5], args[6], fk, np.ascontiguousarray(Q[fk]),
+                       np.tile(dirs, (poses.size, 1)), step, count)
+    return out[ok], np.repeat(fk, count)[ok.ravel()]
 
 
 def _repair_singular(chain, args, C, valid, Qg, Q, got, count_v, limit, start, has_q0, rng,
@@ -265,17 +271,12 @@ def _repair_singular(chain, args, C, valid, Qg, Q, got, count_v, limit, start, h
     kinks = _kinks(Q, got)
     if not kinks.size:
         return C, valid, Q, got, count_v
-    r = Q.shape[1] - (6 if args[5] else 3)
     sing = np.array([_most_singular(chain, Q, got, max(k - SING_WINDOW, 0), k, args[5])
                      for k in kinks], dtype=np.int64)
-    dirs = _directions(rng, 2, r)
-    fk = np.repeat(sing, len(dirs))
-    out, ok = _samples(chain, args[4], args[5], args[6], fk, np.ascontiguousarray(Q[fk]),
-                       np.tile(dirs, (sing.size, 1)), SING_FAN_STEP, SING_FAN)
-    if not ok.any():
+    fan, at = _fan(chain, args, Q, sing, rng, SING_FAN_STEP, SING_FAN)
+    if not at.size:
         return C, valid, Q, got, count_v
-    at = np.repeat(fk, SING_FAN)[ok.ravel()]
-    return _join_tracks(args, C, valid, Qg, out[ok], at, limit, start, has_q0, median)
+    return _join_tracks(args, C, valid, Qg, fan, at, limit, start, has_q0, median)
 
 
 def _most_singular(chain: Chain, Q: np.ndarray, got: np.ndarray, a: int, b: int,
