@@ -112,9 +112,17 @@ def real_array(value: Any, what: str, *, ndim: int | tuple[int, ...] | None = No
     if dims is not None and arr.ndim not in dims:
         raise ValueError(f"{what} must have {' or '.join(map(str, dims))} dimension(s), got "
                          f"shape {arr.shape}")
-    if finite and not np.isfinite(arr).all():
+    if finite and not all_finite(arr):
         raise ValueError(f"{what} contains NaN or inf")
     return arr
+
+
+def all_finite(arr: np.ndarray) -> bool:
+    """Whether every entry of the float array is finite: for a few entries in Python floats
+    (0.5 µs for a vector of 3, where ``np.isfinite(arr).all()`` takes about 2)."""
+    if arr.size <= 32:
+        return all(map(math.isfinite, arr.ravel().tolist()))
+    return bool(np.isfinite(arr).all())
 
 
 def is_rotation(R: np.ndarray, atol: float) -> bool:

@@ -60,7 +60,7 @@ from eosma.ik._solver import (
     STATUS,
     WITHIN,
 )
-from eosma.ik.result import IKResult
+from eosma.ik.result import NO_HISTORY, IKResult
 from eosma.ik.starts import joint_rows, named, root_words
 from eosma.ik.target import as_target, pose_matrix_problem
 from eosma.kinematics import Chain, _kernels
@@ -181,6 +181,12 @@ def report(goals: tuple[kinds.Goal, ...], values: np.ndarray, tol: float) -> Rep
     return Report(out, holds, math.nan if position is None else position, rotation)
 
 
+@lru_cache(maxsize=256)
+def _reached(tol: float, status: int) -> str:
+    """A success's reason (formatted once per tol and start kind)."""
+    return f"every constraint within {tol:g} (from {_FROM[status]})"
+
+
 def closest_pair(goals, chain: Chain, values: np.ndarray, closest: float):
     """(min_distance, closest pair) of the Clearance among ``goals`` from a solver's
     (G, 2) values and its CLOSEST stat; (None, None) without one."""
@@ -234,7 +240,7 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
     success = within and holds
     attempts, found, status = int(st[gs.ATTEMPTS]), int(st[gs.EXACT]), int(st[STATUS])
     if success:
-        reason = f"every constraint within {tol:g} (from {_FROM[status]})"
+        reason = _reached(tol, status)
         if has_costs:
             reason += f"; the least cost of {found} exact solution{'s' * (found != 1)}"
     dmin, pair = (None, None) if clearance is None else \
@@ -247,7 +253,7 @@ def solve(chain: Chain, target, goals, *, mode, seed, tol: float, x0, q_ref,
         orientation_error=None, rotation_error=rotation_error, fitness=st[gs.COST],
         nfev=int(st[NFEV]), nit=int(st[NFEV]),
         restarts=max(attempts - 1, 0), time_s=kernel_time, method=NAME, mode="goals",
-        seed=seed_value, within_limits=within, history=np.zeros(0),
+        seed=seed_value, within_limits=within, history=NO_HISTORY,
         kernel_time_s=kernel_time, compiled=True,
         settings={"method": NAME, "mode": "goals", "tol": tol, "max_failures": starts,
                   "exact_solutions": exact, "descended": DESCENDED, "lm_steps": LM_STEPS,

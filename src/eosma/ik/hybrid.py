@@ -59,7 +59,7 @@ from eosma.ik import _solver
 from eosma.ik.outcome import FOUND_FROM as _FOUND_FROM
 from eosma.ik.outcome import reason as _reason
 from eosma.ik.outcome import success as _success
-from eosma.ik.result import IKBatchResult, IKResult
+from eosma.ik.result import NO_HISTORY, IKBatchResult, IKResult
 from eosma.ik.starts import joint_rows, root_words
 from eosma.ik.starts import named as _named
 from eosma.ik.target import (
@@ -108,9 +108,6 @@ def _compile_target_checks() -> None:
 # One target's local phase: as its Python twin for a process's first solves (eosma._tiers);
 # the target checks are compiled with it
 _LOCAL = Tiered(_solver.solve_local, then=_compile_target_checks)
-
-_NO_HISTORY = np.zeros(0)
-
 
 _TOL = Param(TOL, 0, low_open=True)
 _MAX_FAILURES = Param(MAX_FAILURES, 1, 10**6, integer=True)
@@ -336,7 +333,7 @@ def _solve(chain: Chain, target, *, mode, seed, max_failures, tol, x0, q_ref, nu
         nit=int(stats[_solver.NFEV]), restarts=max(attempts - 1, 0), time_s=kernel_time,
         method=name, mode="pose" if use_rot else "position", seed=seed_value,
         within_limits=bool(stats[_solver.WITHIN]),
-        history=_NO_HISTORY, kernel_time_s=kernel_time, compiled=compiled,
+        history=NO_HISTORY, kernel_time_s=kernel_time, compiled=compiled,
         settings=settings(tol, max_failures, null_gain, use_rot, global_phase),
         found_from=_FOUND_FROM.get(int(stats[_solver.STATUS]), ""),
         reached_rotation=(rows[0, int(stats[_solver.ROTATION]), :, :3].copy() if has_rotation

@@ -17,6 +17,10 @@ def _pair(pair: tuple[str, str] | None) -> list[str] | None:
     return None if pair is None else list(pair)
 
 
+NO_HISTORY = np.zeros(0)  # the history of a solve that keeps none (shared, read-only)
+NO_HISTORY.setflags(write=False)
+
+
 @dataclass
 class IKResult:
     """Outcome of :func:`eosma.solve_ik`.

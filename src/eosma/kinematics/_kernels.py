@@ -240,15 +240,13 @@ def fk_jacobian(frames: np.ndarray, jtypes: np.ndarray, q: np.ndarray, T: np.nda
     column is (z_i × (p − o_i), z_i) for a revolute joint and (z_i, 0) for a prismatic one.
     """
     n = jtypes.shape[0]
-    axes = np.empty((n, 3))
-    origins = np.empty((n, 3))
     for r in range(3):
         for c in range(4):
             T[r, c] = frames[0, r, c]
-    for i in range(n):
+    for i in range(n):  # J's column i holds o_i (rows 0–2) and z_i (rows 3–5) until the end
         for r in range(3):
-            axes[i, r] = T[r, 2]
-            origins[i, r] = T[r, 3]
+            J[3 + r, i] = T[r, 2]
+            J[r, i] = T[r, 3]
         qi = q[i]
         if jtypes[i] == REVOLUTE:
             s, c = sincos(qi)
@@ -270,17 +268,14 @@ def fk_jacobian(frames: np.ndarray, jtypes: np.ndarray, q: np.ndarray, T: np.nda
             T[r, 2] = t0 * M[0, 2] + t1 * M[1, 2] + t2 * M[2, 2]
             T[r, 3] = t0 * M[0, 3] + t1 * M[1, 3] + t2 * M[2, 3] + T[r, 3]
     for i in range(n):
-        zx, zy, zz = axes[i, 0], axes[i, 1], axes[i, 2]
+        zx, zy, zz = J[3, i], J[4, i], J[5, i]
         if jtypes[i] == REVOLUTE:
-            dx = T[0, 3] - origins[i, 0]
-            dy = T[1, 3] - origins[i, 1]
-            dz = T[2, 3] - origins[i, 2]
+            dx = T[0, 3] - J[0, i]
+            dy = T[1, 3] - J[1, i]
+            dz = T[2, 3] - J[2, i]
             J[0, i] = zy * dz - zz * dy
             J[1, i] = zz * dx - zx * dz
             J[2, i] = zx * dy - zy * dx
-            J[3, i] = zx
-            J[4, i] = zy
-            J[5, i] = zz
         else:
             J[0, i] = zx
             J[1, i] = zy

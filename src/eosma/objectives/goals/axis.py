@@ -41,10 +41,8 @@ class Axis(Goal):
         object.__setattr__(self, "direction", unit3(self.direction, "Axis direction"))
         object.__setattr__(self, "cone", cone(self.cone))
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[FLAG] = self.cone
-        row[P0:P0 + 3] = self.local_axis
-        row[P0 + 3:P0 + 6] = self.direction
+    def _numbers(self) -> list[float]:  # FLAG, then P0…P0+5
+        return [self.cone, *self.local_axis.tolist(), *self.direction.tolist()]
 
 
 @njit(cache=True, error_model="numpy", inner=True)

@@ -12,9 +12,10 @@ from typing import ClassVar
 import numpy as np
 
 from eosma.checks import Param, real_array
-from eosma.objectives.goals.layout import KIND, WEIGHT, width
+from eosma.objectives.goals.layout import FLAG, KIND, P0, WEIGHT, width
 
 _WEIGHT = Param(1.0, 0, low_open=True)
+assert (KIND, WEIGHT, FLAG, P0) == (0, 1, 2, 3)  # the head encode_into writes in one slice
 _CONE = Param(0.0, 0, math.pi)
 
 
@@ -60,13 +61,19 @@ class Goal:
 
     def encode_into(self, row: np.ndarray, n: int, lower: np.ndarray,
                     upper: np.ndarray) -> None:
-        """Write this goal's table row into ``row`` (zeros, width(n))."""
-        row[KIND] = self.kind
-        row[WEIGHT] = getattr(self, "weight", 1.0)
-        self._fill(row, n, lower, upper)
+        """Write this goal's table row into ``row`` (zeros, width(n)): one slice of Python
+        floats for its head (a third of the time of writing each part as an array)."""
+        head = [float(self.kind), getattr(self, "weight", 1.0), *self._numbers()]
+        row[:len(head)] = head
+        self._fill_vectors(row, n, lower, upper)
 
-    def _fill(self, row: np.ndarray, n: int, lower: np.ndarray, upper: np.ndarray) -> None:
-        """Write the kind's numbers into ``row`` (FLAG and from P0, or VEC)."""
+    def _numbers(self) -> list[float]:
+        """The kind's numbers from column FLAG on (FLAG, then P0, P0 + 1, …)."""
+        return []
+
+    def _fill_vectors(self, row: np.ndarray, n: int, lower: np.ndarray,
+                      upper: np.ndarray) -> None:
+        """Write the kind's per-joint vectors into ``row`` from column VEC (none here)."""
 
     def weighted(self, weight: float) -> Goal:
         """This goal with another weight."""

@@ -27,7 +27,7 @@ from eosma.collision._kernels import band_distances
 from eosma.collision.distance import NO_COLLISION, CollisionArrays, CollisionModel
 from eosma.collision.scene import Scene
 from eosma.objectives.goals.base import Goal
-from eosma.objectives.goals.layout import CLEARANCE, FLAG, KIND, P0
+from eosma.objectives.goals.layout import CLEARANCE, KIND
 
 BAND = 0.005  # m: pairs closer than margin + BAND enter the local phase as inequalities
 _MARGIN = Param(0.0, 0.0)
@@ -71,9 +71,8 @@ class Clearance(Goal):
             raise ValueError("Clearance without a scene checks self collisions only: give a "
                              "scene, or self_collision=True")
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[P0] = self.margin
-        row[FLAG] = 1.0 if self.self_collision else 0.0
+    def _numbers(self) -> list[float]:  # FLAG, then the margin at P0
+        return [1.0 if self.self_collision else 0.0, self.margin]
 
     def model(self, chain) -> CollisionModel:
         """The :class:`~eosma.collision.CollisionModel` of this goal for ``chain`` (built once

@@ -36,9 +36,8 @@ class LookAt(Goal):
         object.__setattr__(self, "point", vector3(self.point, "LookAt point"))
         object.__setattr__(self, "local_axis", unit3(self.local_axis, "LookAt local_axis"))
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[P0:P0 + 3] = self.point
-        row[P0 + 3:P0 + 6] = self.local_axis
+    def _numbers(self) -> list[float]:  # FLAG unused, then P0…P0+5
+        return [0.0, *self.point.tolist(), *self.local_axis.tolist()]
 
 
 @njit(cache=True, error_model="numpy", inner=True)

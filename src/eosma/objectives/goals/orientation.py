@@ -20,7 +20,7 @@ from eosma._jit import njit
 from eosma.checks import is_rotation, real_array
 from eosma.objectives.goals.base import Goal, cone
 from eosma.objectives.goals.layout import FLAG, ORIENTATION, P0
-from eosma.objectives.goals.pose import residual
+from eosma.objectives.goals.pose import rotation_vector
 
 
 def rotation3(R, what: str) -> np.ndarray:
@@ -48,33 +48,26 @@ class Orientation(Goal):
         object.__setattr__(self, "R", rotation3(self.R, "Orientation R"))
         object.__setattr__(self, "cone", cone(self.cone))
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[FLAG] = self.cone
-        row[P0:P0 + 9] = np.asarray(self.R).ravel()
+    def _numbers(self) -> list[float]:  # FLAG, then R row by row from P0
+        r0, r1, r2 = self.R.tolist()
+        return [self.cone, *r0, *r1, *r2]
 
 
 @njit(cache=True, error_model="numpy", inner=True)
 def orientation_rows(g, T, J, e, Je, r):
     """Rows r…r+2 of (e, Je) for an Orientation goal row g; returns (error, 0)."""
     n = J.shape[1]
-    target = np.zeros((3, 4))
-    for i in range(3):
-        for c in range(3):
-            target[i, c] = g[P0 + 3 * i + c]
-        target[i, 3] = T[i, 3]
-    w = np.empty(6)
-    _, angle = residual(T, target, np.bool_(True), w)
+    angle = rotation_vector(T, g[P0:P0 + 9].reshape((3, 3)), e, r)
     half = g[FLAG]
     if half == 0.0:
         for k in range(3):
-            e[r + k] = w[3 + k]
             for j in range(n):
                 Je[r + k, j] = J[3 + k, j]
         return angle, 0.0
     excess = max(angle - half, 0.0)
     scale = excess / angle if excess > 0.0 else 0.0
     for k in range(3):  # the turn by the excess about the error's axis, as with no cone
-        e[r + k] = scale * w[3 + k]
+        e[r + k] = scale * e[r + k]
         for j in range(n):
             Je[r + k, j] = J[3 + k, j] if excess > 0.0 else 0.0
     return excess, 0.0

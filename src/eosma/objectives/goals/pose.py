@@ -46,8 +46,8 @@ class Pose(Goal):
             raise ValueError("goals.Pose: the upper-left 3×3 block is not a rotation")
         object.__setattr__(self, "T", T)
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[P0:P0 + 12] = np.asarray(self.T)[:3, :].ravel()
+    def _numbers(self) -> list[float]:  # FLAG unused, then T's first 3 rows from P0
+        return [0.0, *self.T[:3].ravel().tolist()]
 
 
 @njit(cache=True, error_model="numpy")
@@ -60,15 +60,22 @@ def residual(T, target, use_rot, e):
     pos = np.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
     if not use_rot:
         return pos, 0.0
-    r00 = target[0, 0] * T[0, 0] + target[0, 1] * T[0, 1] + target[0, 2] * T[0, 2]
-    r11 = target[1, 0] * T[1, 0] + target[1, 1] * T[1, 1] + target[1, 2] * T[1, 2]
-    r22 = target[2, 0] * T[2, 0] + target[2, 1] * T[2, 1] + target[2, 2] * T[2, 2]
-    r01 = target[0, 0] * T[1, 0] + target[0, 1] * T[1, 1] + target[0, 2] * T[1, 2]
-    r10 = target[1, 0] * T[0, 0] + target[1, 1] * T[0, 1] + target[1, 2] * T[0, 2]
-    r02 = target[0, 0] * T[2, 0] + target[0, 1] * T[2, 1] + target[0, 2] * T[2, 2]
-    r20 = target[2, 0] * T[0, 0] + target[2, 1] * T[0, 1] + target[2, 2] * T[0, 2]
-    r12 = target[1, 0] * T[2, 0] + target[1, 1] * T[2, 1] + target[1, 2] * T[2, 2]
-    r21 = target[2, 0] * T[1, 0] + target[2, 1] * T[1, 1] + target[2, 2] * T[1, 2]
+    return pos, rotation_vector(T, target, e, 3)
+
+
+@njit(cache=True, error_model="numpy", inner=True)
+def rotation_vector(T, R, e, o):
+    """Fill e[o:o + 3] with ω, the rotation vector of R·R_Tᵀ (R: the target's rotation in
+    R[:3, :3], a 3×3 or the 3×4 of a pose); return its angle."""
+    r00 = R[0, 0] * T[0, 0] + R[0, 1] * T[0, 1] + R[0, 2] * T[0, 2]
+    r11 = R[1, 0] * T[1, 0] + R[1, 1] * T[1, 1] + R[1, 2] * T[1, 2]
+    r22 = R[2, 0] * T[2, 0] + R[2, 1] * T[2, 1] + R[2, 2] * T[2, 2]
+    r01 = R[0, 0] * T[1, 0] + R[0, 1] * T[1, 1] + R[0, 2] * T[1, 2]
+    r10 = R[1, 0] * T[0, 0] + R[1, 1] * T[0, 1] + R[1, 2] * T[0, 2]
+    r02 = R[0, 0] * T[2, 0] + R[0, 1] * T[2, 1] + R[0, 2] * T[2, 2]
+    r20 = R[2, 0] * T[0, 0] + R[2, 1] * T[0, 1] + R[2, 2] * T[0, 2]
+    r12 = R[1, 0] * T[2, 0] + R[1, 1] * T[2, 1] + R[1, 2] * T[2, 2]
+    r21 = R[2, 0] * T[1, 0] + R[2, 1] * T[1, 1] + R[2, 2] * T[1, 2]
     vx = 0.5 * (r21 - r12)
     vy = 0.5 * (r02 - r20)
     vz = 0.5 * (r10 - r01)
@@ -77,9 +84,9 @@ def residual(T, target, use_rot, e):
     angle = math.atan2(s, c)
     if s > 1e-12:
         k = angle / s
-        e[3], e[4], e[5] = k * vx, k * vy, k * vz
+        e[o], e[o + 1], e[o + 2] = k * vx, k * vy, k * vz
     elif c > 0:  # tiny angle: the rotation vector is v itself
-        e[3], e[4], e[5] = vx, vy, vz
+        e[o], e[o + 1], e[o + 2] = vx, vy, vz
     else:  # angle ≈ π: the axis from the largest diagonal entry of (R_err + I) / 2
         d0, d1, d2 = r00 + 1.0, r11 + 1.0, r22 + 1.0
         if d0 >= d1 and d0 >= d2:
@@ -89,21 +96,15 @@ def residual(T, target, use_rot, e):
         else:
             ax, ay, az = 0.5 * (r02 + r20), 0.5 * (r12 + r21), d2
         norm = np.sqrt(ax * ax + ay * ay + az * az)
-        e[3], e[4], e[5] = angle * ax / norm, angle * ay / norm, angle * az / norm
-    return pos, angle
+        e[o], e[o + 1], e[o + 2] = angle * ax / norm, angle * ay / norm, angle * az / norm
+    return angle
 
 
 @njit(cache=True, error_model="numpy", inner=True)
 def pose_rows(g, T, J, e, Je, r):
     """Rows r…r+5 of (e, Je) for a Pose goal row g; returns (position error, angle)."""
-    target = np.empty((3, 4))
-    for i in range(3):
-        for c in range(4):
-            target[i, c] = g[P0 + 4 * i + c]
-    f = np.empty(6)
-    pos, ang = residual(T, target, np.bool_(True), f)
+    pos, ang = residual(T, g[P0:P0 + 12].reshape((3, 4)), np.bool_(True), e[r:r + 6])
     for k in range(6):
-        e[r + k] = f[k]
         for j in range(J.shape[1]):
             Je[r + k, j] = J[k, j]
     return pos, ang

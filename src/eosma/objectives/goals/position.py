@@ -44,11 +44,10 @@ class Position(Goal):
         if self.frame not in _FRAMES:
             raise ValueError(f"Position frame must be 'world' or 'tool', got {self.frame!r}")
 
-    def _fill(self, row, n, lower, upper) -> None:
-        row[FLAG] = _FRAMES[self.frame]
-        row[P0:P0 + 3] = self.p
-        if self.box is not None:
-            row[P0 + 3:P0 + 6] = self.box
+    def _numbers(self) -> list[float]:  # FLAG, then p and the box from P0
+        if self.box is None:
+            return [_FRAMES[self.frame], *self.p.tolist()]
+        return [_FRAMES[self.frame], *self.p.tolist(), *self.box.tolist()]
 
 
 @njit(cache=True, error_model="numpy", inner=True)
@@ -57,16 +56,17 @@ def position_rows(g, T, J, e, Je, r):
     n = J.shape[1]
     dx, dy, dz = g[P0] - T[0, 3], g[P0 + 1] - T[1, 3], g[P0 + 2] - T[2, 3]
     tool = g[FLAG] != 0.0
-    d = np.empty(3)
     if tool:  # Rᵀ·d
-        for i in range(3):
-            d[i] = T[0, i] * dx + T[1, i] * dy + T[2, i] * dz
+        d0 = T[0, 0] * dx + T[1, 0] * dy + T[2, 0] * dz
+        d1 = T[0, 1] * dx + T[1, 1] * dy + T[2, 1] * dz
+        d2 = T[0, 2] * dx + T[1, 2] * dy + T[2, 2] * dz
     else:
-        d[0], d[1], d[2] = dx, dy, dz
+        d0, d1, d2 = dx, dy, dz
     err = 0.0
     for i in range(3):
         h = g[P0 + 3 + i]
-        x = d[i] - min(max(d[i], -h), h)
+        di = d0 if i == 0 else d1 if i == 1 else d2
+        x = di - min(max(di, -h), h)
         e[r + i] = x
         err += x * x
         for j in range(n):

@@ -42,7 +42,7 @@ class Posture(Goal):
                                  f"{w.tolist()}")
             object.__setattr__(self, "weights", w)
 
-    def _fill(self, row, n, lower, upper) -> None:
+    def _fill_vectors(self, row, n, lower, upper) -> None:
         q = np.asarray(self.q)
         if q.shape != (n,):
             raise ValueError(f"{type(self).__name__} q must have {n} joint angles for this "
