@@ -8,6 +8,7 @@ import pytest
 
 from eosma import get_robot, goals, pareto_ik
 from eosma.kinematics._kernels import fk_jacobian
+from eosma.optim.indicators import hypervolume
 
 
 def _angle(a, b):
@@ -51,3 +52,30 @@ def test_bad_fronts_are_refused():
     with pytest.raises(ValueError, match="method"):
         pareto_ik(arm, [0.4, 0, 0.5], costs=[goals.Manipulability(), goals.LimitMargin()],
                   method="MOEOSMA")
+
+
+def test_the_fill_adds_exact_members_and_loses_none(monkeypatch):
+    """The fill (joints between members and random joints, taken onto the constraints)
+    adds exact members the weighted solves miss, and the front with it is better than the
+    front without it: every member of that one is matched or dominated, and it bounds more
+    hypervolume."""
+    from eosma.ik import goal_front
+
+    arm = get_robot("panda")
+    rng = np.random.default_rng(5)
+    q_from, T = arm.random_q(rng), arm.fk(arm.random_q(rng))
+    costs = [goals.Manipulability(), goals.Displacement(q_from)]
+    front = pareto_ik(arm, T, costs=costs, seed=3)
+    monkeypatch.setattr(goal_front, "_fill", lambda chain, *args: (
+        np.zeros((0, chain.dof)), np.zeros((0, 2))))
+    bare = pareto_ik(arm, T, costs=costs, seed=3)
+    assert np.isnan(front.weights).any() and not np.isnan(bare.weights).any()
+    for q in front.q[np.isnan(front.weights)]:
+        F = arm.fk(q)
+        assert np.linalg.norm(F[:3, 3] - T[:3, 3]) <= 1e-9 and arm.within_limits(q)
+    A, B = front.F * [-1, 1], bare.F * [-1, 1]  # both minimised
+    eps = 1e-6 * np.abs(np.vstack([A, B])).max(axis=0)  # near-equal: 1e-9 ones chain
+    for b in B:
+        assert np.any(np.all(b + eps >= A, axis=1))
+    ref = np.vstack([A, B]).max(axis=0) + 1e-6
+    assert hypervolume(A, ref) > hypervolume(B, ref)

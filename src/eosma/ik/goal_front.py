@@ -8,13 +8,24 @@ solutions), so that the weights spread the points whatever the costs' units. The
 two ways: each weight solved afresh (all of them in one parallel batch,
 :mod:`eosma.ik.goal_batch`), and each weight walked from the previous weight's answer, from
 either end (a continuation along a self-motion branch, which a fresh solve would leave for
-another branch). Every answer meets the constraints to ``tol`` or is left out; the front keeps
-the non-dominated ones, of near-equal points (within 1e-9 relative) the first. A weighted sum
-finds the front's convex part; its concave stretches (if any) have no point.
+another branch). A weighted sum stops only on the front's convex part, so a fill follows
+(:func:`_fill`): the joints between consecutive members taken onto the constraints, and
+random joints likewise. Every answer meets the constraints to ``tol`` or is left out; the
+front keeps the non-dominated ones, of near-equal points (within 1e-9 relative) the first.
+
+What the fill adds (20 random poses per arm, Manipulability against Displacement, each front
+against the union of it and 200 exact solutions from random starts, by their hypervolume):
+the front's least share of the union's went from 0.976 to 0.997 on the iiwa14 and 0.985 to
+0.988 on the xArm7, and stayed 0.938 on the Panda (one pose's best stretch lies on a branch
+neither finds), its median there from 0.9978 to 0.9997; fronts with ≥ 10 non-dominated
+members from 18 to 19 of 20 on the Panda (the 20th is one point: none of the 200 is
+non-dominated beside it) and the iiwa14, 20 on the xArm7; the median members from 40 to 60, 34
+to 44 and 48 to 61, for 3–13 % more time.
 """
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -25,12 +36,15 @@ from eosma.ik import goal_solve
 from eosma.ik.goal_batch import solve_batch
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
+from eosma.objectives.goals.table import values_at
 
 POINTS = 24
 # the walks' steps (goal_solve's default is 25): on 20 Panda fronts (Manipulability against
 # Displacement) 25 steps left three fronts with fewer members than 100 steps (5 against 52,
 # 24 against 36, 28 against 54) for a median 0.22 s against 0.31 s a front
 DESCENT_STEPS = 100
+FILL_STEP, FILL_MAX, FILL_RANDOM = 0.05, 16, 32  # _fill's points
+FILL_STREAM = 0x46494C4C  # spawn key of _fill's random joints ("FILL")
 
 
 @dataclass
@@ -42,7 +56,7 @@ class GoalFront:
     F: np.ndarray  # (K, 2) the two costs' values
     costs: list[str]
     senses: list[str]
-    weights: np.ndarray  # (K,) the w of each point
+    weights: np.ndarray  # (K,) the w of each point (NaN: a point of the fill, no weight)
     time_s: float
     seed: int | None
     settings: dict[str, Any]
@@ -50,7 +64,7 @@ class GoalFront:
     def as_dict(self, angle_unit: str = "rad") -> dict[str, Any]:
         q = np.rad2deg(self.q) if angle_unit == "deg" else self.q
         return {"front": [{"q": [float(v) for v in qi], "costs": [float(v) for v in f],
-                           "weight": float(w)}
+                           "weight": None if np.isnan(w) else float(w)}
                           for qi, f, w in zip(q, self.F, self.weights, strict=True)],
                 "costs": self.costs, "senses": self.senses, "time_s": self.time_s,
                 "seed": self.seed, "angle_unit": angle_unit}
@@ -100,6 +114,9 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
                 found_f.append(np.array([[walk.goals[-2].value, walk.goals[-1].value]]))
                 found_w.append(np.array([w[i]]))
     Q, F, W = np.vstack(found_q), np.vstack(found_f), np.concatenate(found_w)
+    fill_q, fill_f = _fill(chain, targets, constraints, pair, Q, F * sign, res.seed, tol, mode)
+    Q, F = np.vstack([Q, fill_q]), np.vstack([F, fill_f])
+    W = np.concatenate([W, np.full(len(fill_q), np.nan)])
     keep = _non_dominated(F * sign)
     idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
     return GoalFront(q=Q[idx], F=F[idx], costs=[c.label for c in pair],
@@ -107,6 +124,32 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
                      time_s=time.perf_counter() - t0, seed=res.seed,
                      settings={"points": points, "tol": res.settings["tol"],
                                "constraints": [g.label for g in constraints]})
+
+
+def _fill(chain: Chain, targets, constraints, pair, Q: np.ndarray, F: np.ndarray, seed, tol,
+          mode) -> tuple[np.ndarray, np.ndarray]:
+    """More exact candidates, with their two costs' values: the joints between consecutive
+    members of the front so far (F minimised), every :data:`FILL_STEP` rad of the larger
+    joint gap (at most :data:`FILL_MAX` per gap), and :data:`FILL_RANDOM` uniform random
+    joints (a stream of their own), each taken onto the constraints by LM from there (one
+    parallel batch). A weighted sum stops only on the front's convex part; points between
+    two members fill a concave stretch of their branch, and the random ones other branches."""
+    keep = _non_dominated(F)
+    idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
+    starts = []
+    for a, b in itertools.pairwise(idx):
+        k = min(int(np.abs(Q[b] - Q[a]).max() / FILL_STEP), FILL_MAX)
+        starts.extend((1.0 - t) * Q[a] + t * Q[b] for t in np.arange(1, k + 1) / (k + 1))
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(FILL_STREAM,)))
+    X0 = np.vstack([*starts, chain.random_q(rng, FILL_RANDOM)]) if starts else \
+        chain.random_q(rng, FILL_RANDOM)
+    res = solve_batch(chain, targets * len(X0) if targets else None, list(constraints),
+                      x0=X0, max_failures=1, seed=seed, tol=tol, mode=mode)
+    found = res.q[res.success]
+    values = np.zeros((len(found), 2, 2))
+    table = kinds.goal_table(pair, chain.lower, chain.upper)
+    values_at(chain.frames, chain.joint_types, chain.lower, chain.upper, table, found, values)
+    return found, values[:, :, 0]
 
 
 def _values(res) -> np.ndarray:

@@ -115,6 +115,16 @@ def goal_values(table, q, T, J, lb, ub, out):
 
 
 @njit(cache=True, error_model="numpy")
+def values_at(frames, jtypes, lb, ub, table, Q, out):
+    """:func:`goal_values` at every row of Q (K, n) into out (K, G, 2)."""
+    T = np.empty((3, 4))
+    J = np.empty((6, Q.shape[1]))
+    for i in range(Q.shape[0]):
+        fk_jacobian(frames, jtypes, Q[i], T, J)
+        goal_values(table, Q[i], T, J, lb, ub, out[i])
+
+
+@njit(cache=True, error_model="numpy")
 def stacked_rows(table):
     """The number of constraint rows of ``table`` (Pose 6, the others 3)."""
     m = 0
