@@ -79,3 +79,18 @@ def test_the_fill_adds_exact_members_and_loses_none(monkeypatch):
         assert np.any(np.all(b + eps >= A, axis=1))
     ref = np.vstack([A, B]).max(axis=0) + 1e-6
     assert hypervolume(A, ref) > hypervolume(B, ref)
+
+
+def test_a_front_is_reproducible_from_its_seed():
+    """The same seed (an int, or a Generator in the same state) gives the same front; with
+    seed=None the reported seed gives it again."""
+    arm = get_robot("iiwa14")
+    rng = np.random.default_rng(8)
+    q_from, T = arm.random_q(rng), arm.fk(arm.random_q(rng))
+    costs = [goals.Manipulability(), goals.Displacement(q_from)]
+    fresh = pareto_ik(arm, T, costs=costs, seed=None)
+    again = pareto_ik(arm, T, costs=costs, seed=fresh.seed)
+    assert np.array_equal(fresh.q, again.q) and np.array_equal(fresh.F, again.F)
+    a = pareto_ik(arm, T, costs=costs, seed=np.random.default_rng(4))
+    b = pareto_ik(arm, T, costs=costs, seed=np.random.default_rng(4))
+    assert np.array_equal(a.q, b.q)

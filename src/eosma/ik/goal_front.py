@@ -34,6 +34,7 @@ import numpy as np
 
 from eosma.ik import goal_solve
 from eosma.ik.goal_batch import solve_batch
+from eosma.ik.starts import root_words
 from eosma.kinematics import Chain
 from eosma.objectives import goals as kinds
 from eosma.objectives.goals.table import values_at
@@ -84,6 +85,8 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
         raise ValueError("pareto_ik's goals are its constraints; give the costs as costs=")
     if not isinstance(points, int) or isinstance(points, bool) or points < 2:
         raise ValueError(f"points must be an integer ≥ 2, got {points!r}")
+    if seed is None:  # one drawn seed for every solve below, reported
+        _, seed = root_words(None)
     targets = None if target is None else [target]
     ends = solve_batch(chain, targets * 2 if targets else None,
                        [[*constraints, pair[0], pair[1].weighted(1e-12)],
@@ -114,7 +117,7 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
                 found_f.append(np.array([[walk.goals[-2].value, walk.goals[-1].value]]))
                 found_w.append(np.array([w[i]]))
     Q, F, W = np.vstack(found_q), np.vstack(found_f), np.concatenate(found_w)
-    fill_q, fill_f = _fill(chain, targets, constraints, pair, Q, F * sign, res.seed, tol, mode)
+    fill_q, fill_f = _fill(chain, targets, constraints, pair, Q, F * sign, seed, tol, mode)
     Q, F = np.vstack([Q, fill_q]), np.vstack([F, fill_f])
     W = np.concatenate([W, np.full(len(fill_q), np.nan)])
     keep = _non_dominated(F * sign)
@@ -140,7 +143,9 @@ def _fill(chain: Chain, targets, constraints, pair, Q: np.ndarray, F: np.ndarray
     for a, b in itertools.pairwise(idx):
         k = min(int(np.abs(Q[b] - Q[a]).max() / FILL_STEP), FILL_MAX)
         starts.extend((1.0 - t) * Q[a] + t * Q[b] for t in np.arange(1, k + 1) / (k + 1))
-    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(FILL_STREAM,)))
+    words, _ = root_words(seed)
+    rng = np.random.default_rng(np.random.SeedSequence([int(w) for w in words],
+                                                       spawn_key=(FILL_STREAM,)))
     X0 = np.vstack([*starts, chain.random_q(rng, FILL_RANDOM)]) if starts else \
         chain.random_q(rng, FILL_RANDOM)
     res = solve_batch(chain, targets * len(X0) if targets else None, list(constraints),
