@@ -11,7 +11,12 @@ from eosma._jit import njit
 from eosma._loops import copy_vec
 from eosma.ik.goal_clear import MAX_ACTIVE, project
 from eosma.kinematics._kernels import REVOLUTE, fk_jacobian
-from eosma.objectives.goals.clearance import BAND, clearance_index, clearance_state
+from eosma.objectives.goals.clearance import (
+    BAND,
+    ONLY_CLOSEST,
+    clearance_index,
+    clearance_state,
+)
 from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, P0
 from eosma.objectives.goals.linalg import cholesky, cholesky_solve
 from eosma.objectives.goals.table import constraint_rows, cost_terms
@@ -178,7 +183,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
     worst = constraint_rows(table, T, J, e, Je, errors)
     if kc >= 0:
         if not active:  # the steps stopped before the rows converged
-            dmin, _, _ = clearance_state(frames, jtypes, q, coll, -np.inf, d, G, idx)
+            dmin, _, _ = clearance_state(frames, jtypes, q, coll, ONLY_CLOSEST, d, G, idx)
             viol = max(0.0, margin - dmin)
         errors[kc, 0], errors[kc, 1] = viol, dmin
         worst = max(worst, viol)

@@ -50,7 +50,7 @@ from eosma.ik._solver import (
 from eosma.ik.goal_lm import best_turns, converge_goals, descend
 from eosma.kinematics._kernels import ChainArrays, fk_jacobian
 from eosma.objectives.dispatch import IK_GOALS
-from eosma.objectives.goals.clearance import clearance_index, clearance_state
+from eosma.objectives.goals.clearance import ONLY_CLOSEST, clearance_index, clearance_state
 from eosma.objectives.goals.layout import KIND, LIMIT_MARGIN, MANIPULABILITY, P0, POSTURE, VEC
 from eosma.objectives.goals.table import constraint_rows, cost_terms, goal_values, stacked_rows
 from eosma.optim.eosma import eosma_kernel
@@ -213,7 +213,7 @@ def _finish(frames, jtypes, lb, ub, table, coll, m, q_out, status, found, stats,
     if kc >= 0:
         P = coll.checked.shape[0] * coll.kind.shape[0] + coll.pairs.shape[0]
         d = np.empty(P)
-        dmin, at, _ = clearance_state(frames, jtypes, q_out, coll, -np.inf, d,
+        dmin, at, _ = clearance_state(frames, jtypes, q_out, coll, ONLY_CLOSEST, d,
                                       np.empty((0, n)), np.empty(0, dtype=np.int64))
         errors[kc, 0] = max(0.0, table[kc, P0] - dmin)
         errors[kc, 1] = dmin

@@ -30,6 +30,10 @@ from eosma.objectives.goals.base import Goal
 from eosma.objectives.goals.layout import CLEARANCE, KIND
 
 BAND = 0.005  # m: pairs closer than margin + BAND enter the local phase as inequalities
+# clearance_state's band when only the smallest distance and its pair are wanted: far pairs
+# keep their cheap bounds (the same d_min and pair; 10.4 against 19.4 µs a call for the
+# Panda's 516 pairs in the cage) and no gradient rows are packed
+ONLY_CLOSEST = -np.finfo(np.float64).max
 _MARGIN = Param(0.0, 0.0)
 
 
