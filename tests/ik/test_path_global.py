@@ -278,3 +278,28 @@ def test_a_free_roll_path_starts_at_q0():
     res = solve_path(chain, T[:, :3, 3], q0=Q[0], goals=ax, seed=0)
     assert res.success.all() and res.reconfigurations == []
     assert np.abs(res.q[0] - Q[0]).max() < np.deg2rad(7)
+
+
+def test_the_global_stage_walks_no_self_motion_of_every_pose(monkeypatch):
+    """The self-motion refinement over every pose (LOCAL_STEPS) is off: on bench_pathwise's
+    curves it changed no path's jumps and cost 12 % of the iiwa14 global stage's time. Only
+    the fans (a few poses each) walk the self-motion; the path is still solved at 1e-9."""
+    from eosma.ik import path_candidates as pc
+    from eosma.ik import path_global as pg
+
+    assert pg.LOCAL_STEPS == ()
+    walks = []
+    plain = pc.self_motion
+
+    def counted(*args):
+        walks.append(args[8].shape[0])  # the walks' start poses
+        return plain(*args)
+
+    monkeypatch.setattr(pc, "self_motion", counted)
+    chain = get_robot("iiwa14")
+    Q = _sine_path(chain, 300, np.random.default_rng(11))
+    T = chain.fk(Q)
+    res = solve_path(chain, T, q0=Q[0], seed=0)
+    assert res.stage == "global" and res.success.all()
+    assert np.all(res.position_error <= 1e-9) and np.all(res.rotation_error <= 1e-9)
+    assert walks and max(walks) < 100

@@ -44,10 +44,18 @@ the whole path, for a path on which the greedy pass jumps.
    in the first repair instead (2 of 50, +18 %); seeds round the chain there (0.02–0.2 rad:
    3 of the 4 hard paths still jumped); straight joint lines bridging each kink, projected
    onto the poses (4 of 4 hard paths still jumped).
-4. **Self-motion refinement**: for each factor of ``LOCAL_STEPS`` (coarse to fine), the
-   chosen chain's self-motion samples (``LOCAL_SAMPLES`` each way, factor × the median step
-   apart) join it as candidates and the dynamic program runs again, so the chain can drift
-   along the self-motion where no track does.
+4. **Self-motion refinement**, off by default (``LOCAL_STEPS`` empty): for each factor of
+   ``LOCAL_STEPS`` (coarse to fine), the chosen chain's self-motion samples
+   (``LOCAL_SAMPLES`` each way, factor × the median step apart) join it as candidates and the
+   dynamic program runs again. Measured with the repairs of step 3 (8, 2, 1 × the median step
+   against none, benchmarks/bench_pathwise.py's curves, seed 28, one thread, both in one
+   process per arm): paths with no step over twice the curve's own the same (iiwa14 48, xArm7
+   48, Panda 50, paper7dof 50 of 50, the same two failing; free roll iiwa14 12, xArm7 20,
+   paper7dof 20 of 20), steps over 7° the same (0; free roll 4, 0, 0), Σ‖Δq‖² over the paths
+   +0.03 % iiwa14, +0.2 % xArm7, 0 Panda and paper7dof (free roll: iiwa14 +3.8 %, with one
+   round of 2 × kept +3.1 %, all of it on the 3 of 20 paths with a step ~190 × the curve's
+   own; xArm7 +0.06 %, paper7dof 0); the self-motion walks were 12 % of the iiwa14 global
+   stage's time: median time per path iiwa14 0.84 → 0.72 s, xArm7 0.50 → 0.40 s.
 5. **The start**: with q0, a chain that begins elsewhere on q0's self-motion is joined from q0
    by a track that walks towards it in the null space, ``MERGE_CAP`` × the median step per pose
    (:func:`~eosma.ik.path_candidates.merge`).
@@ -72,7 +80,7 @@ RANDOM_SEEDS = ((0.0, 6), *((k / 8, 4) for k in range(1, 9)))  # (where, count)
 PULLS = (0.25, 0.5, 1.0, 2.0)  # × the median step: tracks pulled away from the limits
 PULL_AT = (0.0, 0.5, 1.0)
 FAN_PULL = 0.0
-LOCAL_STEPS = (8.0, 2.0, 1.0)  # × the median step: the rounds of self-motion samples
+LOCAL_STEPS: tuple[float, ...] = ()  # × the median step: rounds of self-motion samples
 LOCAL_SAMPLES = 3
 MERGE_CAP = 1.5
 MOMENTUM = 1.0  # tracks predict each pose's start: last answer + this × the last step
