@@ -303,3 +303,27 @@ def test_the_global_stage_walks_no_self_motion_of_every_pose(monkeypatch):
     assert res.stage == "global" and res.success.all()
     assert np.all(res.position_error <= 1e-9) and np.all(res.rotation_error <= 1e-9)
     assert walks and max(walks) < 100
+
+
+@pytest.mark.parametrize("gap", [11, 12])
+def test_a_track_ends_after_max_misses_in_a_row(gap):
+    """follow passes over poses it does not reach and goes on from its last answer; MAX_MISSES
+    (12) in a row end it in that direction: a gap of 11 poses out of reach is crossed, one of
+    12 is not (a miss costs a full run of LM steps, so a lost track stops sooner than with
+    the former 20)."""
+    from eosma.ik import path_candidates as pc
+
+    assert pc.MAX_MISSES == 12
+    chain = get_robot("iiwa14")
+    t = np.linspace(0.0, 1.0, 60)[:, None]
+    Q = np.array([0.3, 0.5, 0.2, -1.0, 0.3, 0.8, 0.1]) + 0.3 * np.sin(2 * t) * np.ones(7)
+    T = chain.fk(Q)
+    T[20:20 + gap, :3, 3] += 10.0  # out of reach
+    rows = np.ascontiguousarray(T[:, None, :3, :])
+    out = np.zeros((1, 60, chain.dof))
+    ok = np.zeros((1, 60), dtype=np.bool_)
+    pc.follow(chain.frames, chain.joint_types, chain.lower, chain.upper, rows, True, 1e-9,
+              np.ascontiguousarray(Q[:1]), np.zeros(1, np.int64), np.zeros(1), 1.0, 1.0, out,
+              ok)
+    assert ok[0, :20].all() and not ok[0, 20:20 + gap].any()
+    assert ok[0, 20 + gap:].all() if gap < pc.MAX_MISSES else not ok[0, 20 + gap:].any()

@@ -7,7 +7,15 @@ the candidates are the same on any number of threads):
   backwards to the first from the pose it is placed at, each pose refined from the previous
   answer by :func:`~eosma.ik.lm_kernels.converge` (Gauss–Newton steps are least-norm steps,
   so a track follows the branch of its seed). A pose a track does not reach is passed over
-  (the next starts from the last answer); ``MAX_MISSES`` in a row end it in that direction.
+  (the next starts from the last answer); ``MAX_MISSES`` (12) in a row end it in that
+  direction. A miss costs its full ``TRACK_STEPS`` LM steps: with 20, the misses were 21 % of
+  the iiwa14 tracks' FK evaluations on benchmarks/bench_pathwise.py's curves; 20 → 12
+  (seed 28, one thread, the self-motion refinement off): the tracks' FK evaluations iiwa14
+  20.7 → 18.2 M on 50 paths (those in misses 4.4 → 2.9 M), xArm7 9.2 → 8.6 M, paths with no
+  step over twice the curve's own the same (iiwa14 48, xArm7 48 of 50, the same failures;
+  Panda and paper7dof 50; free roll iiwa14 12 → 13, xArm7 and paper7dof 20 of 20), steps
+  over 7° the same; 8 lost an iiwa14 path (47 of 50, the refinement on), as did 15 LM
+  steps a pose (45).
   Seeds drawn at random reach their first pose with a longer run. With ``momentum`` > 0 a
   track predicts: the next pose starts from the last answer + momentum × the last step
   (clipped to the limits; not after a miss nor after a step over ``cap`` in any joint), and
@@ -32,7 +40,7 @@ from eosma.kinematics._kernels import fk_jacobian
 
 TRACK_STEPS = 30  # LM steps of a track from the previous pose
 SEED_STEPS = 200  # LM steps of a random seed at its first pose
-MAX_MISSES = 20  # poses in a row a track may miss (out of reach) before it ends
+MAX_MISSES = 12  # poses in a row a track may miss (out of reach) before it ends
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
