@@ -10,7 +10,9 @@ targets are the FK of uniform random joints inside the limits (child 0 of
   position on each axis) + an orientation cone (0.1 rad); a
   tool-frame box + an axis cone; position + LookAt (a point 0.4 m along the tool's z).
   Success: pinocchio's FK of q meets the goals to 1e-9 (m, rad) inside the limits; wall time
-  per ``solve_ik`` call (median, p95).
+  per ``solve_ik`` call (median, p95 over the targets); with ``--repeat N`` every target is
+  solved N times in turn (the same answer each time) and timed by its fastest call, since
+  one pass's median varies by ±20 % from run to run when other jobs share the machine.
 * ``costs``: ``--cost-poses`` exact poses with Manipulability, then LimitMargin: success at
   1e-9, and the share of poses whose value is at least the best of ``--random-solutions``
   exact solutions from random starts (``MULTISTART-LM`` with other seeds); TRAC-IK Manip1
@@ -24,7 +26,7 @@ targets are the FK of uniform random joints inside the limits (child 0 of
 Run (from the repository root, in the venv of :mod:`_peers` with ``pin`` added)::
 
     /work/venv-bench/bin/python benchmarks/bench_goals.py [--poses 300] [--cost-poses 100] \\
-        [--robots panda,iiwa14,xarm7,ur5] [--json FILE]
+        [--robots panda,iiwa14,xarm7,ur5] [--repeat 7] [--json FILE]
 """
 
 from __future__ import annotations
@@ -123,19 +125,22 @@ def stats(times) -> str:
     return f"median {np.median(t):.3f} ms, p95 {np.percentile(t, 95):.3f} ms"
 
 
-def run_constraints(name, chain, fk, targets, seeds, out):
+def run_constraints(name, chain, fk, targets, seeds, out, repeat=1):
     warm = constraint_sets(targets[0])
     for _, gs, _ in warm:
         solve_ik(chain, goals=gs, seed=0)
     for k, (label, _, _) in enumerate(warm):
-        ok, times = 0, []
-        for T, s in zip(targets, seeds, strict=True):
-            _, gs, check = constraint_sets(T)[k]
-            t0 = time.perf_counter()
-            res = solve_ik(chain, goals=gs, seed=s)
-            times.append(time.perf_counter() - t0)
-            ok += bool(check(fk(res.q)) and chain.within_limits(res.q))
-        out.append({"robot": name, "goals": label, "success": ok / len(targets),
+        ok, best = 0, np.full(len(targets), np.inf)
+        for rep in range(repeat):  # every target once, then again: each keeps its fastest
+            for i, (T, s) in enumerate(zip(targets, seeds, strict=True)):
+                _, gs, check = constraint_sets(T)[k]
+                t0 = time.perf_counter()
+                res = solve_ik(chain, goals=gs, seed=s)
+                best[i] = min(best[i], time.perf_counter() - t0)
+                if rep == 0:
+                    ok += bool(check(fk(res.q)) and chain.within_limits(res.q))
+        times = list(best)
+        out.append({"robot": name, "goals": label, "success": ok / len(targets), "repeat": repeat,
                     "median_ms": 1e3 * float(np.median(times)),
                     "p95_ms": 1e3 * float(np.percentile(times, 95))})
         print(f"{name:9s} {label:22s} success {ok}/{len(targets)}, {stats(times)}", flush=True)
@@ -201,6 +206,9 @@ def main() -> None:
     ap.add_argument("--random-solutions", type=int, default=200)
     ap.add_argument("--sections", default="constraints,costs")
     ap.add_argument("--seed", type=int, default=2026)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="constraints: solve every target this many times in turn, time each "
+                         "by its fastest call (robust to other jobs on a shared machine)")
     ap.add_argument("--json", type=Path)
     args = ap.parse_args()
     out: list[dict] = []
@@ -214,7 +222,8 @@ def main() -> None:
         dq = max(np.abs(fk(q) - chain.fk(q)).max() for q in Q[:20])
         print(f"{name}: pinocchio FK against eosma's, max |ΔT| {dq:.1e}")
         if "constraints" in args.sections:
-            run_constraints(name, chain, fk, targets[:args.poses], seeds[:args.poses], out)
+            run_constraints(name, chain, fk, targets[:args.poses], seeds[:args.poses], out,
+                            args.repeat)
         if "costs" in args.sections:
             run_costs(name, chain, fk, targets[:args.cost_poses], seeds[:args.cost_poses],
                       args.random_solutions, out)
