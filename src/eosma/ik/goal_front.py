@@ -13,8 +13,9 @@ another branch). A weighted sum stops only on the front's convex part, so a fill
 random joints likewise. Every answer meets the constraints to ``tol`` or is left out; the
 front keeps the non-dominated ones, of near-equal points (within 1e-9 relative) the first.
 
-What the fill adds (20 random poses per arm, Manipulability against Displacement, each front
-against the union of it and 200 exact solutions from random starts, by their hypervolume):
+What the fill adds (``benchmarks/check_goal_front_fill.py``: 20 random poses per arm,
+Manipulability against Displacement, each front against the union of it and 200 exact
+solutions from random starts, by their hypervolume):
 the front's least share of the union's went from 0.976 to 0.997 on the iiwa14 and 0.985 to
 0.988 on the xArm7, and stayed 0.938 on the Panda (one pose's best stretch lies on a branch
 neither finds), its median there from 0.9978 to 0.9997; fronts with ≥ 10 non-dominated
