@@ -140,7 +140,7 @@ def _fill(chain: Chain, targets, constraints, pair, Q: np.ndarray, F: np.ndarray
     two members fill a concave stretch of their branch, and the random ones other branches."""
     keep = _non_dominated(F)
     idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
-    starts = []
+    starts: list[np.ndarray] = []
     for a, b in itertools.pairwise(idx):
         k = min(int(np.abs(Q[b] - Q[a]).max() / FILL_STEP), FILL_MAX)
         starts.extend((1.0 - t) * Q[a] + t * Q[b] for t in np.arange(1, k + 1) / (k + 1))
