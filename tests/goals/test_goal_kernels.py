@@ -203,3 +203,43 @@ def test_a_start_gives_up_only_by_stopping_early():
             assert np.array_equal(q_cut, q_full)
         stopped += worst_full > 1e-9 and it_cut < it_full
     assert stopped > 0
+
+
+def test_a_start_that_may_give_up_repairs_for_a_few_steps_only():
+    """With ``give_up`` a start whose rows converged but whose clearance is violated repairs
+    for at most REPAIR_STEPS steps; without it (an x0 start) for up to max_iter. The rows
+    converge alike either way (no distances before they do)."""
+    from pathlib import Path
+
+    from eosma import Scene
+    from eosma.collision.distance import NO_COLLISION
+    from eosma.ik.goal_lm import REPAIR_STEPS, converge_goals
+
+    arm = get_robot("panda")
+    scene = Scene.from_yaml(Path(__file__).parents[1] / "data" / "motion_bench_maker" /
+                            "cage.yml")
+    clear = goals.Clearance(scene, margin=0.01)
+    coll = clear.arrays(arm)
+    rng = np.random.default_rng(3)
+    longer = 0
+    for _ in range(60):
+        T = arm.fk(arm.random_q(rng))
+        bare = [goals.Pose(T)]
+        table0, table = goal_table(bare, arm.lower, arm.upper), goal_table(
+            [*bare, clear], arm.lower, arm.upper)
+        start = arm.random_q(rng)
+        q0 = start.copy()
+        worst0, rows = converge_goals(arm.frames, arm.joint_types, q0, arm.lower, arm.upper,
+                                      table0, NO_COLLISION, 6, 1e-9, 30, np.zeros((1, 2)),
+                                      True)
+        if not worst0 <= 1e-9:
+            continue
+        steps = {}
+        for give_up in (False, True):
+            _, it = converge_goals(arm.frames, arm.joint_types, start.copy(), arm.lower,
+                                   arm.upper, table, coll, 6, 1e-9, 30, np.zeros((2, 2)),
+                                   give_up)
+            steps[give_up] = it - rows
+        assert steps[True] <= REPAIR_STEPS and steps[False] <= 30
+        longer += steps[False] > REPAIR_STEPS
+    assert longer > 0  # some repairs would have run longer

@@ -46,6 +46,16 @@ _LAMBDA_MIN_CLEAR = 1e-5  # λ's floor with a Clearance: H⁻¹ moves the active
 # the rules tried (every 4, 5, 6, 8, 10 steps; ratio 0.1, 0.25, 0.5; error 1e-3, 1e-2), this one
 # had the fewest iterations for the fewest added attempts.
 GIVE_UP_EVERY, GIVE_UP_RATIO, GIVE_UP_ERROR = 8, 0.25, 1e-3
+# With ``give_up`` a start's repair (the steps after its rows hold, moving it off collisions) gets
+# at most REPAIR_STEPS steps, not max_iter: of the repairs that succeeded from up to 80 starts per
+# target (Panda, 200 targets each in the MotionBenchMaker cage and the slot of
+# benchmarks/bench_clearance.py), 59 and 61 % took 3–6 steps; of those that failed, 102 of 138 and
+# 163 of 245 ran all 30, each step a distance query. Measured on those 200 targets per scene (each
+# timed by its fastest of 3 solves), against 30: the mean solve Panda slot 0.577 → 0.330 ms, cage
+# 0.368 → 0.267, iiwa14 slot 0.220 → 0.157, Panda collision_table 0.128 → 0.133 (mean attempts
+# 4.34 → 5.17, 2.51 → 3.19, 2.25 → 2.56, 1.70 → 1.72), every target still solved; 8 and 10 steps
+# saved less in the slot (0.418, 0.376–0.423 ms).
+REPAIR_STEPS = 6
 
 
 @njit(cache=True, error_model="numpy", inner=True)
@@ -79,7 +89,8 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
     step, as in :func:`eosma.ik.lm_kernels.converge`. With a Clearance (its shapes and
     obstacles in ``coll``) the rows converge first as without one (no distances: most
     starts that reach the pose are clear, and that is rejection sampling's cost); an exact
-    q closer than the margin is then repaired for up to ``max_iter`` more steps, each moved
+    q closer than the margin is then repaired for up to ``max_iter`` more steps
+    (:data:`REPAIR_STEPS` with ``give_up``), each moved
     onto the near pairs' linearised rows (:func:`eosma.ik.goal_clear.project`), a trial
     kept while clearance is violated when it lowers the violation, after that when it
     keeps it within ``tol`` and lowers the rows' cost. With ``give_up`` (a start's first
@@ -130,7 +141,7 @@ def converge_goals(frames, jtypes, q, lb, ub, table, coll, m, tol, max_iter, err
             viol = max(0.0, margin - dmin)
             if viol <= tol or not worst <= tol:  # clear, or the rows not reached
                 break
-            limit = it + max_iter
+            limit = it + (min(max_iter, REPAIR_STEPS) if give_up else max_iter)
             lam = _LAMBDA0_CLEAR
         it += 1
         for j in range(n):
