@@ -121,8 +121,7 @@ def pareto_goals(chain: Chain, target, costs, goals=(), *, seed=None, tol=None,
     fill_q, fill_f = _fill(chain, targets, constraints, pair, Q, F * sign, seed, tol, mode)
     Q, F = np.vstack([Q, fill_q]), np.vstack([F, fill_f])
     W = np.concatenate([W, np.full(len(fill_q), np.nan)])
-    keep = _non_dominated(F * sign)
-    idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
+    idx = _front_order(F * sign, F[:, 0])
     return GoalFront(q=Q[idx], F=F[idx], costs=[c.label for c in pair],
                      senses=[c.sense for c in pair], weights=W[idx],
                      time_s=time.perf_counter() - t0, seed=res.seed,
@@ -138,17 +137,14 @@ def _fill(chain: Chain, targets, constraints, pair, Q: np.ndarray, F: np.ndarray
     joints (a stream of their own), each taken onto the constraints by LM from there (one
     parallel batch). A weighted sum stops only on the front's convex part; points between
     two members fill a concave stretch of their branch, and the random ones other branches."""
-    keep = _non_dominated(F)
-    idx = np.flatnonzero(keep)[np.argsort(F[keep, 0], kind="stable")]
     starts: list[np.ndarray] = []
-    for a, b in itertools.pairwise(idx):
+    for a, b in itertools.pairwise(_front_order(F, F[:, 0])):
         k = min(int(np.abs(Q[b] - Q[a]).max() / FILL_STEP), FILL_MAX)
         starts.extend((1.0 - t) * Q[a] + t * Q[b] for t in np.arange(1, k + 1) / (k + 1))
     words, _ = root_words(seed)
     rng = np.random.default_rng(np.random.SeedSequence([int(w) for w in words],
                                                        spawn_key=(FILL_STREAM,)))
-    X0 = np.vstack([*starts, chain.random_q(rng, FILL_RANDOM)]) if starts else \
-        chain.random_q(rng, FILL_RANDOM)
+    X0 = np.vstack([*starts, chain.random_q(rng, FILL_RANDOM)])
     res = solve_batch(chain, targets * len(X0) if targets else None, list(constraints),
                       x0=X0, max_failures=1, seed=seed, tol=tol, mode=mode)
     found = res.q[res.success]
@@ -162,6 +158,12 @@ def _values(res) -> np.ndarray:
     """A goal batch's (M, G) goal values."""
     assert res.goal_values is not None  # a goal batch has them
     return res.goal_values
+
+
+def _front_order(F: np.ndarray, key: np.ndarray) -> np.ndarray:
+    """The rows of F (minimised) that :func:`_non_dominated` keeps, in the order of key."""
+    keep = _non_dominated(F)
+    return np.flatnonzero(keep)[np.argsort(key[keep], kind="stable")]
 
 
 def _non_dominated(F: np.ndarray) -> np.ndarray:

@@ -61,8 +61,8 @@ class Goal:
 
     def encode_into(self, row: np.ndarray, n: int, lower: np.ndarray,
                     upper: np.ndarray) -> None:
-        """Write this goal's table row into ``row`` (zeros, width(n)): one slice of Python
-        floats for its head (a third of the time of writing each part as an array)."""
+        """Write this goal's table row into ``row`` (zeros, width(n)): its head (kind,
+        weight, :meth:`_numbers`) as one slice of Python floats, then its vectors."""
         head = [float(self.kind), getattr(self, "weight", 1.0), *self._numbers()]
         row[:len(head)] = head
         self._fill_vectors(row, n, lower, upper)

@@ -45,9 +45,8 @@ class Position(Goal):
             raise ValueError(f"Position frame must be 'world' or 'tool', got {self.frame!r}")
 
     def _numbers(self) -> list[float]:  # FLAG, then p and the box from P0
-        if self.box is None:
-            return [_FRAMES[self.frame], *self.p.tolist()]
-        return [_FRAMES[self.frame], *self.p.tolist(), *self.box.tolist()]
+        box = [] if self.box is None else self.box.tolist()  # no box: zeros, the point
+        return [_FRAMES[self.frame], *self.p.tolist(), *box]
 
 
 @njit(cache=True, error_model="numpy", inner=True)
